@@ -1,0 +1,19 @@
+//! Linear time-invariant systems math on nalgebra: state-space models, discretization,
+//! eigenvalues, simulation, Riccati and Lyapunov equations, system norms and synthesis.
+//!
+//! Nothing here knows about helicopters or IPC. Matrices are `nalgebra::DMatrix<f64>`; every
+//! function checks the shapes it is given and returns [`LtiError`] naming the matrix.
+#![deny(unsafe_code)]
+
+pub mod c2d;
+pub mod check;
+pub mod eig;
+pub mod error;
+pub mod sim;
+pub mod ss;
+
+pub use error::LtiError;
+pub use ss::{Domain, StateSpace};
+
+/// Convenience alias for results of this crate.
+pub type Result<T> = std::result::Result<T, LtiError>;

@@ -1,0 +1,13 @@
+//! The Yamaha R-50 helicopter: model parameter files, the linear model they give, and (later)
+//! the plant node that flies it.
+#![deny(unsafe_code)]
+
+pub mod fig1;
+pub mod model;
+pub mod params;
+pub mod report;
+pub mod source;
+
+pub use model::{R50Model, Structure};
+pub use params::ModelParams;
+pub use source::{ModelFileError, load_model};

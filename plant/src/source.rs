@@ -1,0 +1,81 @@
+//! Finding and reading model files: a shipped name (`r50-hover`, `r50-cruise`, built into the
+//! binary) or a user's path, with errors that name the file, line and field.
+
+use crate::params::ModelParams;
+use std::path::Path;
+
+/// The model files shipped in `models/`, built into the binary so a name works from anywhere.
+pub const SHIPPED: [(&str, &str); 2] = [
+    ("r50-hover", include_str!("../../models/r50-hover.toml")),
+    ("r50-cruise", include_str!("../../models/r50-cruise.toml")),
+];
+
+/// The model flown when none is named: the paper flies the cruise model.
+pub const DEFAULT_MODEL: &str = "r50-cruise";
+
+/// A model file that could not be used. Every variant names the file; parse and validation
+/// errors also name the line and the field.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelFileError {
+    /// The file could not be read.
+    #[error("{path}: cannot read model file: {source}")]
+    Io {
+        /// The path as given.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// TOML syntax, an unknown field, a missing field or a wrong type.
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the parser said.
+        message: String,
+    },
+    /// A value that parses but is not allowed (non-finite, τ ≤ 0, inconsistent structure).
+    #[error("{path}:{line}: field `{field}`: {message}")]
+    Invalid {
+        /// The file.
+        path: String,
+        /// 1-based line of the offending value.
+        line: usize,
+        /// Dotted field name, e.g. `rotor.tau_f_s`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Loads a model by shipped name or by path. A name never touches the file system; anything
+/// else is read as a path. Returns the parameters and the name to show for the file.
+///
+/// # Errors
+/// [`ModelFileError`] naming the file (and line and field where it applies).
+pub fn load_model(name_or_path: &str) -> Result<(ModelParams, String), ModelFileError> {
+    if let Some((name, text)) = SHIPPED.iter().find(|(name, _)| *name == name_or_path) {
+        let shown = format!("models/{name}.toml (built in)");
+        return Ok((ModelParams::parse(text, &shown)?, shown));
+    }
+    let path = Path::new(name_or_path);
+    let text = std::fs::read_to_string(path).map_err(|source| ModelFileError::Io {
+        path: name_or_path.to_owned(),
+        source,
+    })?;
+    Ok((
+        ModelParams::parse(&text, name_or_path)?,
+        name_or_path.to_owned(),
+    ))
+}
+
+/// 1-based (line, column) of a byte offset in `text`.
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = text.get(..offset.min(text.len())).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
