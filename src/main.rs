@@ -27,6 +27,24 @@ struct Cli {
 enum Command {
     /// Show the model: states, A, B, C, F, G, open-loop modes and its provenance.
     Model(ModelArgs),
+    /// Design a controller (or only the Kalman filter) and show gains, poles, norms, γ.
+    Design(DesignArgs),
+}
+
+#[derive(clap::Args)]
+struct DesignArgs {
+    /// lqi, lqgi, h2, hinf, mixed, or kalman (the estimator alone).
+    #[arg(long, value_name = "KIND")]
+    controller: String,
+    /// A shipped scenario (helix, steps) or a scenario file: weights and noise come from it.
+    #[arg(long, default_value = supervisor::scenario::DEFAULT_SCENARIO, value_name = "NAME|FILE")]
+    scenario: String,
+    /// Override the scenario's model (a shipped name or a path).
+    #[arg(long, value_name = "NAME|FILE")]
+    model: Option<String>,
+    /// Print the `design` JSON contract instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(clap::Args)]
@@ -55,10 +73,31 @@ fn main() -> ExitCode {
         Err(err) => {
             eprintln!("error: {err:#}");
             // A bad file or flag is the user's to fix: exit 2, as clap does for bad flags.
-            let usage = err.chain().any(|e| e.is::<plant::ModelFileError>());
+            let usage = err.chain().any(|e| {
+                e.is::<plant::ModelFileError>()
+                    || e.is::<supervisor::ScenarioError>()
+                    || e.is::<UsageError>()
+            });
             ExitCode::from(if usage { EXIT_USAGE } else { 1 })
         }
     }
+}
+
+/// A flag value that clap cannot check by itself: exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct UsageError(String);
+
+/// Parses a controller kind, with the list of kinds in the error.
+fn parse_kind(s: &str) -> Result<controller::Kind> {
+    controller::Kind::parse(s).ok_or_else(|| {
+        let kinds: Vec<&str> = controller::Kind::ALL.iter().map(|k| k.name()).collect();
+        UsageError(format!(
+            "unknown controller kind {s:?}; expected one of {}",
+            kinds.join(", ")
+        ))
+        .into()
+    })
 }
 
 /// Parses a duration in seconds that must be positive and finite.
@@ -73,6 +112,7 @@ fn positive_seconds(s: &str) -> std::result::Result<f64, String> {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Model(args) => model(&args),
+        Command::Design(args) => design(&args),
     }
 }
 
@@ -94,6 +134,33 @@ fn model(args: &ModelArgs) -> Result<()> {
         );
     } else {
         print!("{}", plant::report::text(&model, args.ts, &shown)?);
+    }
+    Ok(())
+}
+
+fn design(args: &DesignArgs) -> Result<()> {
+    let (scenario, _) = supervisor::Scenario::load(&args.scenario)?;
+    let mut config = supervisor::RunConfig::from_scenario(&scenario);
+    if let Some(m) = &args.model {
+        config.model = m.clone();
+    }
+    let kind = if args.controller == "kalman" {
+        None
+    } else {
+        Some(parse_kind(&args.controller)?)
+    };
+    let started = std::time::Instant::now();
+    let setup = supervisor::Setup::new(&config)?;
+    let design = kind.map(|k| setup.design(k)).transpose()?;
+    let design_time_s = started.elapsed().as_secs_f64();
+    if args.json {
+        let v = supervisor::report::design_json(&setup, design.as_ref(), design_time_s)?;
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print!(
+            "{}",
+            supervisor::report::design_text(&setup, design.as_ref(), design_time_s)?
+        );
     }
     Ok(())
 }

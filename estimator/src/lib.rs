@@ -1,1 +1,7 @@
-//! estimator crate (being built).
+//! The Kalman filter of the R-50 loop — designed from the dual DARE, run steady-state or
+//! time-varying — and (later) the estimator node that runs it on the measurement stream.
+#![deny(unsafe_code)]
+
+pub mod kalman;
+
+pub use kalman::{FilterMode, KalmanDesign, KalmanFilter, NoiseModel};

@@ -6,9 +6,14 @@
 #![deny(unsafe_code)]
 
 pub mod c2d;
+pub mod care;
 pub mod check;
+pub mod dare;
+mod dense;
 pub mod eig;
 pub mod error;
+pub mod lyap;
+pub mod norms;
 pub mod sim;
 pub mod ss;
 

@@ -6,6 +6,7 @@ pub mod fig1;
 pub mod model;
 pub mod params;
 pub mod report;
+pub mod sim;
 pub mod source;
 
 pub use model::{R50Model, Structure};

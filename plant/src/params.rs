@@ -1,7 +1,7 @@
 //! The model parameter file: the R-50 stability derivatives, time constants and trim, read with
 //! serde from TOML (`deny_unknown_fields`) and validated with the line of every value kept.
 
-use crate::source::{ModelFileError, line_column};
+use crate::source::{ModelFileError, line_column, toml_error_location, toml_error_message};
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -191,12 +191,12 @@ impl ModelParams {
     /// and a `[hover_coupling]` table that does not match `structure`.
     pub fn parse(text: &str, path: &str) -> Result<Self, ModelFileError> {
         let params: Self = toml::from_str(text).map_err(|e| {
-            let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+            let (line, column, key) = toml_error_location(text, &e);
             ModelFileError::Parse {
                 path: path.to_owned(),
                 line,
                 column,
-                message: e.message().trim().to_owned(),
+                message: toml_error_message(&e, key.as_deref()),
             }
         })?;
         params.validate(text, path)?;

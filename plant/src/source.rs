@@ -72,8 +72,30 @@ pub fn load_model(name_or_path: &str) -> Result<(ModelParams, String), ModelFile
     ))
 }
 
+/// Where a TOML error points: 1-based line and column, and the key written on that line (so a
+/// type error names its field even where the parser's message does not).
+pub fn toml_error_location(text: &str, err: &toml::de::Error) -> (usize, usize, Option<String>) {
+    let (line, column) = err.span().map_or((1, 1), |s| line_column(text, s.start));
+    let key = text
+        .lines()
+        .nth(line - 1)
+        .and_then(|l| l.split_once('='))
+        .map(|(k, _)| k.trim().to_owned())
+        .filter(|k| !k.is_empty() && !k.starts_with('#') && !k.starts_with('['));
+    (line, column, key)
+}
+
+/// The parser's message, with the field named when the message does not name it.
+pub fn toml_error_message(err: &toml::de::Error, key: Option<&str>) -> String {
+    let message = err.message().trim();
+    match key {
+        Some(k) if !message.contains(&format!("`{k}`")) => format!("field `{k}`: {message}"),
+        _ => message.to_owned(),
+    }
+}
+
 /// 1-based (line, column) of a byte offset in `text`.
-pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = text.get(..offset.min(text.len())).unwrap_or(text);
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;

@@ -1,1 +1,30 @@
-//! wire crate (being built).
+//! What crosses a process boundary in helirig: `#[repr(C)]` samples, service names, run isolation
+//! and thin iceoryx2 port helpers with the wire version checked on open.
+//!
+//! Nothing here knows about nalgebra, Rerun or the control math: a user's own controller only
+//! needs this crate (or its C mirror of [`samples`]) to join a run.
+#![deny(unsafe_code)]
+
+pub mod error;
+pub mod names;
+pub mod ports;
+pub mod run;
+pub mod samples;
+
+pub use error::WireError;
+pub use names::{Role, ServiceNames, Topic};
+pub use ports::{Transport, WireSample};
+pub use run::{NodeCensus, RunConfig, RunId};
+pub use samples::*;
+
+/// Current CLOCK_MONOTONIC time, ns; comparable across the processes of one machine.
+/// Returns 0 if the clock cannot be read.
+pub fn mono_now_ns() -> u64 {
+    use iceoryx2_bb_posix::clock::{ClockType, Time};
+    Time::now_with_clock(ClockType::Monotonic)
+        .map(|t| t.seconds() * 1_000_000_000 + u64::from(t.nanoseconds()))
+        .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,86 @@
+//! The whole loop stepped in one process, without IPC: the same plant, filter and controller
+//! structs, the same noise draws, in the tick order of DESIGN.md. It is the yardstick the
+//! multi-process rig must match, and the fast path of `compare`.
+
+use crate::record::{N_STATES, TickRecord};
+use crate::reference::TargetPath;
+use crate::setup::{Setup, SetupError};
+use controller::{Kind, Measurement};
+use nalgebra::DVector;
+
+/// Flies `setup`'s scenario with controller `kind` for `ticks` ticks and returns every tick.
+///
+/// # Errors
+/// [`SetupError`] if the controller cannot be designed.
+pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, SetupError> {
+    let ts_s = setup.config.ts_s;
+    let mut plant = setup.plant_sim();
+    let mut filter = setup.filter();
+    let mut controller = setup.controller(kind)?;
+    let mut noise = setup.noise_source();
+    let mut target = TargetPath::default();
+    let measurement = controller.form().measurement;
+    let mut u_prev = DVector::zeros(4);
+    let mut records = Vec::with_capacity(ticks as usize);
+    for k in 0..ticks {
+        let t = k as f64 * ts_s;
+        let reference = setup.config.reference.at(t);
+        let tick_noise = noise.draw();
+        // Plant, on Tick k: measurement and truth.
+        let y = plant.measure(&tick_noise.v_ftps);
+        let x = plant.state().clone();
+        let position = plant.position_world_ft();
+        let attitude = plant.attitude_rad();
+        // Estimator, on Measurement k with Command k−1.
+        let est = filter.step(&DVector::from_row_slice(&y), &u_prev);
+        // Controller, on Estimate k / Truth k with r_k.
+        let m: DVector<f64> = match measurement {
+            Measurement::TrueState => x.clone(),
+            Measurement::Estimate => est.x_hat.clone(),
+            Measurement::Outputs => DVector::from_row_slice(&y),
+        };
+        let e = DVector::from_iterator(
+            3 + m.len(),
+            reference.iter().copied().chain(m.iter().copied()),
+        );
+        let out = controller.step(&e);
+        let command = [out.u_rad[0], out.u_rad[1], out.u_rad[2], out.u_rad[3]];
+        // Plant, on Command k: saturate, step.
+        let applied = plant.apply(Some(command), &tick_noise.w);
+        records.push(TickRecord {
+            tick: k,
+            sim_time_s: t,
+            reference_ftps: reference,
+            measured_ftps: y,
+            true_state: to_array(&x),
+            estimate: to_array(&est.x_hat),
+            command_rad: command,
+            demand_rad: [
+                out.unsaturated_rad[0],
+                out.unsaturated_rad[1],
+                out.unsaturated_rad[2],
+                out.unsaturated_rad[3],
+            ],
+            applied_rad: applied.u_rad,
+            held: applied.held,
+            saturated_mask: applied.saturated_mask,
+            controller_id: kind.id(),
+            position_world_ft: position,
+            attitude_rad: attitude,
+            target_world_ft: target.position_world_ft(),
+            loop_latency_us: 0.0,
+            tick_jitter_us: 0.0,
+        });
+        target.advance(reference, ts_s);
+        u_prev = out.u_rad;
+    }
+    Ok(records)
+}
+
+fn to_array(v: &DVector<f64>) -> [f64; N_STATES] {
+    let mut a = [0.0; N_STATES];
+    for (dst, src) in a.iter_mut().zip(v.iter()) {
+        *dst = *src;
+    }
+    a
+}

@@ -1,0 +1,47 @@
+//! One tick of a run as recorded: what the loop saw and did. The in-process loop produces these
+//! directly; the multi-process supervisor assembles them from the samples it subscribes to.
+
+use serde::{Deserialize, Serialize};
+
+/// Number of plant states recorded.
+pub const N_STATES: usize = plant::model::N_STATES;
+
+/// One tick.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TickRecord {
+    /// Tick index k.
+    pub tick: u64,
+    /// k·Ts, s.
+    pub sim_time_s: f64,
+    /// Reference `[u_r, v_r, w_r]`, ft/s.
+    pub reference_ftps: [f64; 3],
+    /// Measured `y = Hx + v`, ft/s.
+    pub measured_ftps: [f64; 3],
+    /// True state x[k].
+    pub true_state: [f64; N_STATES],
+    /// Estimate x̂[k|k].
+    pub estimate: [f64; N_STATES],
+    /// The command the active controller sent for tick k, rad (already limited to ±30°).
+    pub command_rad: [f64; 4],
+    /// What the controller's law asked for before its ±30° limit, rad (the paper's "control
+    /// effort", which for LQGI exceeds the limits).
+    pub demand_rad: [f64; 4],
+    /// What the plant applied over tick k, rad.
+    pub applied_rad: [f64; 4],
+    /// The plant held the previous command (no fresh one in time).
+    pub held: bool,
+    /// Bit i: input i was clipped by the plant.
+    pub saturated_mask: u32,
+    /// The controller whose command was applied (wire id).
+    pub controller_id: u32,
+    /// Vehicle position (north, east, down) at tick k, ft.
+    pub position_world_ft: [f64; 3],
+    /// Attitude (φ, θ, ψ), rad.
+    pub attitude_rad: [f64; 3],
+    /// Target position (the reference integrated at zero attitude), ft.
+    pub target_world_ft: [f64; 3],
+    /// Tick sent → command applied, µs (0 where not measured, e.g. in-process).
+    pub loop_latency_us: f64,
+    /// Tick send time minus its deadline, µs (0 in lockstep and in-process).
+    pub tick_jitter_us: f64,
+}

@@ -1,0 +1,139 @@
+//! What `helirig design` prints: the gains, closed-loop eigenvalues with damping, norms and
+//! design time, as text and as the `design` JSON of DESIGN.md's contract.
+
+use crate::setup::Setup;
+use controller::Design;
+use lti::{Domain, eig};
+use nalgebra::{Complex, DMatrix};
+use plant::report::{ModelJson, format_matrix, rows};
+use serde_json::{Value, json};
+use std::fmt::Write as _;
+
+fn eigen_pairs(ev: &[Complex<f64>]) -> Vec<[f64; 2]> {
+    ev.iter().map(|z| [z.re, z.im]).collect()
+}
+
+/// The `design` JSON: `{model, controller, estimator}`.
+///
+/// # Errors
+/// Discretization errors of the model object.
+pub fn design_json(
+    setup: &Setup,
+    design: Option<&Design>,
+    design_time_s: f64,
+) -> Result<Value, lti::LtiError> {
+    let model = ModelJson::new(&setup.model, setup.config.ts_s)?;
+    let k = &setup.kalman;
+    let mut out = json!({
+        "model": model,
+        "estimator": { "l": rows(&k.l), "m": rows(&k.m), "p": rows(&k.p) },
+        "design_time_s": design_time_s,
+    });
+    if let Some(d) = design {
+        let f = &d.form;
+        let mut c = json!({
+            "kind": d.kind.name(),
+            "measurement": f.measurement,
+            "ts": f.ts_s,
+            "ac": rows(&f.ac), "bc": rows(&f.bc), "cc": rows(&f.cc), "dc": rows(&f.dc),
+            "closed_loop_eigenvalues": eigen_pairs(&d.closed_loop_eigenvalues),
+            "gamma": d.gamma, "h2_norm": d.h2_norm, "hinf_norm": d.hinf_norm,
+        });
+        if let (Some(kk), Some(obj)) = (&d.k, c.as_object_mut()) {
+            obj.insert("k".to_owned(), json!(rows(kk)));
+        }
+        if let Some(obj) = out.as_object_mut() {
+            obj.insert("controller".to_owned(), c);
+        }
+    }
+    Ok(out)
+}
+
+fn names(prefix: &str, n: usize) -> Vec<String> {
+    (0..n).map(|i| format!("{prefix}{i}")).collect()
+}
+
+fn eigen_table(title: &str, ev: &[Complex<f64>], ts_s: f64) -> String {
+    let mut s = format!("{title}\n         z (discrete)           |z|     ωn [rad/s]   damping\n");
+    for z in ev {
+        let m = eig::mode(*z, Domain::Discrete { ts_s });
+        let _ = writeln!(
+            s,
+            "  {:>10.6} {:+10.6}j {:>10.6} {:>12.4} {:>9.4}",
+            z.re,
+            z.im,
+            z.norm(),
+            m.natural_frequency_rad_s,
+            m.damping
+        );
+    }
+    s
+}
+
+/// The human-readable design report.
+///
+/// # Errors
+/// Eigenvalue errors of the estimator's closed loop.
+pub fn design_text(
+    setup: &Setup,
+    design: Option<&Design>,
+    design_time_s: f64,
+) -> Result<String, lti::LtiError> {
+    let ts = setup.config.ts_s;
+    let mut s = format!(
+        "model {} ({}), Ts = {ts} s\nsource: {}\n\n",
+        setup.model.name, setup.model_shown, setup.model.source
+    );
+    let states: Vec<&str> = plant::model::STATE_NAMES.to_vec();
+    let inputs: Vec<&str> = plant::model::INPUT_NAMES.to_vec();
+    if let Some(d) = design {
+        let _ = writeln!(
+            s,
+            "controller {} (measurement: {:?}, design time {:.3} ms)",
+            d.kind,
+            d.form.measurement,
+            design_time_s * 1e3
+        );
+        if let Some(k) = &d.k {
+            let mut cols: Vec<&str> = states.clone();
+            cols.extend(["z_u", "z_v", "z_w"]);
+            s += &format_matrix("K (u = −K [x; z])", k, &inputs, &cols);
+        } else {
+            let nc = names("xc", d.form.n_states());
+            let nc: Vec<&str> = nc.iter().map(String::as_str).collect();
+            s += &format_matrix("A_c", &d.form.ac, &nc, &nc);
+            s += &format_matrix("C_c", &d.form.cc, &inputs, &nc);
+        }
+        for (label, v) in [
+            ("γ", d.gamma),
+            ("H2 norm", d.h2_norm),
+            ("H∞ norm", d.hinf_norm),
+        ] {
+            if let Some(v) = v {
+                let _ = writeln!(s, "{label} = {v:.6}");
+            }
+        }
+        s += "\n";
+        s += &eigen_table(
+            "closed-loop eigenvalues (plant + integrators + controller)",
+            &d.closed_loop_eigenvalues,
+            ts,
+        );
+    }
+    let k = &setup.kalman;
+    s += "\n";
+    s += &format_matrix(
+        "Kalman filter gain M (x̂[k|k] = x̂[k|k−1] + M (y − H x̂[k|k−1]))",
+        &k.m,
+        &states,
+        &["u", "v", "w"],
+    );
+    let a_est: DMatrix<f64> = setup.plant.a() - &k.l * setup.plant.c();
+    s += "\n";
+    s += &eigen_table(
+        "estimator eigenvalues (F − L H, L = F M)",
+        &eig::eigenvalues(&a_est)?,
+        ts,
+    );
+    Ok(s)
+}

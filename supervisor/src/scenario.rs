@@ -1,0 +1,312 @@
+//! Scenario files: what to fly, with which controller, noise, swaps and faults. TOML read with
+//! serde (`deny_unknown_fields`); every error names the file, line and field.
+
+use crate::reference::Reference;
+use controller::{DesignWeights, Kind};
+use plant::source::{line_column, toml_error_location, toml_error_message};
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+/// The shipped scenarios, built into the binary so a name works from anywhere.
+pub const SHIPPED: [(&str, &str); 2] = [
+    ("helix", include_str!("../../scenarios/helix.toml")),
+    ("steps", include_str!("../../scenarios/steps.toml")),
+];
+
+/// The scenario flown when none is named.
+pub const DEFAULT_SCENARIO: &str = "helix";
+
+/// A scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name (used in recording file names).
+    pub name: String,
+    /// One sentence on what it flies.
+    pub description: String,
+    /// Model name or path (default: `r50-cruise`, the model the paper flies).
+    #[serde(default = "default_model")]
+    pub model: String,
+    /// Flight duration, s.
+    pub duration_s: Spanned<f64>,
+    /// Seed of the run's one noise generator.
+    #[serde(default)]
+    pub seed: u64,
+    /// Loop sample time, s (the paper's 0.01 s).
+    #[serde(default = "default_ts")]
+    pub ts_s: Spanned<f64>,
+    /// The controller at the start.
+    #[serde(default)]
+    pub controller: ControllerSettings,
+    /// Noise injected by the supervisor.
+    #[serde(default)]
+    pub noise: NoiseSettings,
+    /// The Kalman filter.
+    #[serde(default)]
+    pub estimator: EstimatorSettings,
+    /// The velocity reference.
+    pub reference: Spanned<Reference>,
+    /// Design weights (defaults: the paper's).
+    #[serde(default)]
+    pub weights: DesignWeights,
+}
+
+fn default_model() -> String {
+    plant::source::DEFAULT_MODEL.to_owned()
+}
+
+fn default_ts() -> Spanned<f64> {
+    Spanned::new(0..0, 0.01)
+}
+
+/// The controller at the start of the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSettings {
+    /// Which design.
+    #[serde(default = "default_kind")]
+    pub kind: Kind,
+    /// Hold the integrators while an input saturates (off reproduces the paper exactly).
+    #[serde(default = "yes")]
+    pub anti_windup: bool,
+}
+
+fn default_kind() -> Kind {
+    Kind::Lqi
+}
+fn yes() -> bool {
+    true
+}
+
+impl Default for ControllerSettings {
+    fn default() -> Self {
+        Self {
+            kind: default_kind(),
+            anti_windup: true,
+        }
+    }
+}
+
+/// Where process noise enters the plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseEntry {
+    /// At the four inputs (Γ = G).
+    Inputs,
+    /// On all thirteen states (Γ = I).
+    AllStates,
+}
+
+/// Noise settings. Defaults follow `r50-parameters.md`'s reading of the paper's section 4.2:
+/// "the sensors highly corrupted with noise" → measurement σ = 1 ft/s, process σ = 9×10⁻⁴.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSettings {
+    /// Inject noise at all.
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// Measurement noise σ on u, v, w, ft/s.
+    #[serde(default = "default_measurement_sigma")]
+    pub measurement_sigma_ftps: [f64; 3],
+    /// Process noise σ per channel (rad at the inputs, or state units on all states).
+    #[serde(default = "default_process_sigma")]
+    pub process_sigma: f64,
+    /// Where process noise enters.
+    #[serde(default = "default_entry")]
+    pub process_entry: NoiseEntry,
+    /// Measurement σ the Kalman design assumes, if deliberately different from the injected one.
+    #[serde(default)]
+    pub design_measurement_sigma_ftps: Option<[f64; 3]>,
+    /// Process σ the Kalman design assumes, if deliberately different.
+    #[serde(default)]
+    pub design_process_sigma: Option<f64>,
+}
+
+fn default_measurement_sigma() -> [f64; 3] {
+    [1.0; 3]
+}
+fn default_process_sigma() -> f64 {
+    9e-4
+}
+fn default_entry() -> NoiseEntry {
+    NoiseEntry::Inputs
+}
+
+impl Default for NoiseSettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            measurement_sigma_ftps: default_measurement_sigma(),
+            process_sigma: default_process_sigma(),
+            process_entry: default_entry(),
+            design_measurement_sigma_ftps: None,
+            design_process_sigma: None,
+        }
+    }
+}
+
+/// Kalman filter mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorMode {
+    /// Constant steady-state gain.
+    SteadyState,
+    /// Covariance recursion every tick.
+    TimeVarying,
+}
+
+/// Estimator settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EstimatorSettings {
+    /// Gain mode (default steady state, as the paper).
+    #[serde(default = "default_mode")]
+    pub mode: EstimatorMode,
+}
+
+fn default_mode() -> EstimatorMode {
+    EstimatorMode::SteadyState
+}
+
+impl Default for EstimatorSettings {
+    fn default() -> Self {
+        Self {
+            mode: default_mode(),
+        }
+    }
+}
+
+/// A scenario that could not be used; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// Not readable.
+    #[error("{path}: cannot read scenario file: {source}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Syntax, unknown/missing field, wrong type.
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value that is not allowed.
+    #[error("{path}:{line}: field `{field}`: {message}")]
+    Invalid {
+        /// The file.
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// The field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl Scenario {
+    /// Loads a shipped scenario by name, or a file by path. Returns it and the name to show.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming file, line and field.
+    pub fn load(name_or_path: &str) -> Result<(Self, String), ScenarioError> {
+        if let Some((name, text)) = SHIPPED.iter().find(|(n, _)| *n == name_or_path) {
+            let shown = format!("scenarios/{name}.toml (built in)");
+            return Ok((Self::parse(text, &shown)?, shown));
+        }
+        let text = std::fs::read_to_string(name_or_path).map_err(|source| ScenarioError::Io {
+            path: name_or_path.to_owned(),
+            source,
+        })?;
+        Ok((Self::parse(&text, name_or_path)?, name_or_path.to_owned()))
+    }
+
+    /// Parses and validates scenario text; `path` is for messages.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] and [`ScenarioError::Invalid`].
+    pub fn parse(text: &str, path: &str) -> Result<Self, ScenarioError> {
+        let s: Self = toml::from_str(text).map_err(|e| {
+            let (line, column, key) = toml_error_location(text, &e);
+            ScenarioError::Parse {
+                path: path.to_owned(),
+                line,
+                column,
+                message: toml_error_message(&e, key.as_deref()),
+            }
+        })?;
+        let invalid =
+            |field: &str, span: std::ops::Range<usize>, message: String| ScenarioError::Invalid {
+                path: path.to_owned(),
+                line: line_column(text, span.start).0,
+                field: field.to_owned(),
+                message,
+            };
+        let duration = *s.duration_s.get_ref();
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(invalid(
+                "duration_s",
+                s.duration_s.span(),
+                format!("{duration} must be a positive number of seconds"),
+            ));
+        }
+        let ts = *s.ts_s.get_ref();
+        if !(ts.is_finite() && ts > 0.0 && ts <= 1.0) {
+            return Err(invalid(
+                "ts_s",
+                s.ts_s.span(),
+                format!("{ts} must be in (0, 1] s"),
+            ));
+        }
+        if let Some((field, message)) = s.reference.get_ref().problem() {
+            return Err(invalid(
+                &format!("reference.{field}"),
+                s.reference.span(),
+                message,
+            ));
+        }
+        let n = &s.noise;
+        let sigmas_ok = n
+            .measurement_sigma_ftps
+            .iter()
+            .chain(std::iter::once(&n.process_sigma))
+            .all(|v| v.is_finite() && *v >= 0.0);
+        if !sigmas_ok {
+            return Err(invalid(
+                "noise",
+                s.reference.span(),
+                "noise standard deviations must be finite and non-negative".to_owned(),
+            ));
+        }
+        Ok(s)
+    }
+
+    /// Duration, s.
+    pub fn duration_s(&self) -> f64 {
+        *self.duration_s.get_ref()
+    }
+
+    /// Sample time, s.
+    pub fn ts_s(&self) -> f64 {
+        *self.ts_s.get_ref()
+    }
+
+    /// The reference.
+    pub fn reference(&self) -> &Reference {
+        self.reference.get_ref()
+    }
+
+    /// Number of ticks of the run: `round(duration / Ts)`.
+    pub fn ticks(&self) -> u64 {
+        (self.duration_s() / self.ts_s()).round() as u64
+    }
+}

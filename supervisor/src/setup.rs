@@ -1,0 +1,201 @@
+//! The effective configuration of a run (scenario + command-line overrides) and everything
+//! built from it: the discrete model, the designs, the node logic and the noise source. The
+//! supervisor, every node process and the in-process loop build from the same `RunConfig`, so
+//! they compute identical matrices.
+
+use crate::noise::NoiseSource;
+use crate::reference::Reference;
+use crate::scenario::{
+    ControllerSettings, EstimatorMode, EstimatorSettings, NoiseEntry, NoiseSettings, Scenario,
+};
+use controller::{Design, DesignWeights, DiscreteController, Kind};
+use estimator::{FilterMode, KalmanDesign, KalmanFilter, NoiseModel};
+use lti::{LtiError, StateSpace};
+use nalgebra::DMatrix;
+use plant::sim::{INPUT_LIMIT_RAD, PlantSim, ProcessNoiseEntry};
+use plant::{ModelFileError, R50Model};
+use serde::{Deserialize, Serialize};
+
+/// Everything a run needs to know, after overrides; passed to node processes as JSON.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    /// Scenario name (for file names and the recording).
+    pub scenario: String,
+    /// Model name or path.
+    pub model: String,
+    /// Sample time, s.
+    pub ts_s: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Noise seed.
+    pub seed: u64,
+    /// Starting controller.
+    pub controller: ControllerSettings,
+    /// Noise.
+    pub noise: NoiseSettings,
+    /// Estimator.
+    pub estimator: EstimatorSettings,
+    /// Reference.
+    pub reference: Reference,
+    /// Design weights.
+    pub weights: DesignWeights,
+}
+
+impl RunConfig {
+    /// The scenario's settings, before any override.
+    pub fn from_scenario(s: &Scenario) -> Self {
+        Self {
+            scenario: s.name.clone(),
+            model: s.model.clone(),
+            ts_s: s.ts_s(),
+            duration_s: s.duration_s(),
+            seed: s.seed,
+            controller: s.controller.clone(),
+            noise: s.noise.clone(),
+            estimator: s.estimator.clone(),
+            reference: s.reference().clone(),
+            weights: s.weights.clone(),
+        }
+    }
+
+    /// Number of ticks: `round(duration / Ts)`.
+    pub fn ticks(&self) -> u64 {
+        (self.duration_s / self.ts_s).round() as u64
+    }
+}
+
+/// Why a run could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum SetupError {
+    /// The model file.
+    #[error(transparent)]
+    Model(#[from] ModelFileError),
+    /// A design or discretization failed.
+    #[error("{what}: {source}")]
+    Design {
+        /// Which design.
+        what: String,
+        /// The numerical error.
+        source: LtiError,
+    },
+}
+
+/// The built pieces of a run.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// The effective configuration.
+    pub config: RunConfig,
+    /// The model.
+    pub model: R50Model,
+    /// Where the model file came from (for display).
+    pub model_shown: String,
+    /// The discrete plant (F, G, H) at Ts.
+    pub plant: StateSpace,
+    /// The noise model the Kalman filter is designed for.
+    pub noise_model: NoiseModel,
+    /// The steady-state Kalman design.
+    pub kalman: KalmanDesign,
+}
+
+impl Setup {
+    /// Loads the model, discretizes it and designs the Kalman filter.
+    ///
+    /// # Errors
+    /// [`SetupError`].
+    pub fn new(config: &RunConfig) -> Result<Self, SetupError> {
+        let (params, model_shown) = plant::load_model(&config.model)?;
+        let design_err = |what: &str| {
+            let what = what.to_owned();
+            move |source| SetupError::Design { what, source }
+        };
+        let model = R50Model::from_params(&params).map_err(design_err("model"))?;
+        let plant = model
+            .discretize(config.ts_s)
+            .map_err(design_err("discretization"))?;
+        let n = &config.noise;
+        let gamma = process_entry(n.process_entry).gamma(&plant);
+        let process_sigma = n.design_process_sigma.unwrap_or(n.process_sigma);
+        let meas_sigma = n
+            .design_measurement_sigma_ftps
+            .unwrap_or(n.measurement_sigma_ftps);
+        let q = gamma.ncols();
+        let noise_model = NoiseModel {
+            gamma,
+            w: DMatrix::identity(q, q) * process_sigma.powi(2),
+            v: DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+                3,
+                meas_sigma.iter().map(|s| s * s),
+            )),
+        };
+        let kalman = estimator::kalman::design(&plant, &noise_model)
+            .map_err(design_err("Kalman filter design"))?;
+        Ok(Self {
+            config: config.clone(),
+            model,
+            model_shown,
+            plant,
+            noise_model,
+            kalman,
+        })
+    }
+
+    /// Designs controller `kind` on this run's plant and weights.
+    ///
+    /// # Errors
+    /// [`SetupError::Design`].
+    pub fn design(&self, kind: Kind) -> Result<Design, SetupError> {
+        controller::design::design(kind, &self.plant, &self.config.weights).map_err(|source| {
+            SetupError::Design {
+                what: format!("{kind} design"),
+                source,
+            }
+        })
+    }
+
+    /// A running controller of `kind`, at zero state.
+    ///
+    /// # Errors
+    /// [`SetupError::Design`].
+    pub fn controller(&self, kind: Kind) -> Result<DiscreteController, SetupError> {
+        let d = self.design(kind)?;
+        DiscreteController::new(d.form, INPUT_LIMIT_RAD, self.config.controller.anti_windup)
+            .map_err(|e| SetupError::Design {
+                what: format!("{kind} runtime form"),
+                source: e.0,
+            })
+    }
+
+    /// The Kalman filter at x̂[0|−1] = 0.
+    pub fn filter(&self) -> KalmanFilter {
+        let mode = match self.config.estimator.mode {
+            EstimatorMode::SteadyState => FilterMode::SteadyState,
+            EstimatorMode::TimeVarying => FilterMode::TimeVarying,
+        };
+        KalmanFilter::new(&self.plant, &self.noise_model, &self.kalman, mode)
+    }
+
+    /// The plant at rest.
+    pub fn plant_sim(&self) -> PlantSim {
+        PlantSim::new(&self.plant, process_entry(self.config.noise.process_entry))
+    }
+
+    /// The run's noise source (the injected σ, not the design's).
+    pub fn noise_source(&self) -> NoiseSource {
+        let n = &self.config.noise;
+        let channels = self.plant_sim().n_process_noise();
+        NoiseSource::new(
+            self.config.seed,
+            vec![n.process_sigma; channels],
+            n.measurement_sigma_ftps,
+            n.enabled,
+        )
+    }
+}
+
+fn process_entry(e: NoiseEntry) -> ProcessNoiseEntry {
+    match e {
+        NoiseEntry::Inputs => ProcessNoiseEntry::Inputs,
+        NoiseEntry::AllStates => ProcessNoiseEntry::AllStates,
+    }
+}

@@ -1,0 +1,205 @@
+//! Run isolation: a [`RunId`] gives every run its own iceoryx2 prefix, so two rigs or two tests never meet.
+
+use core::fmt;
+use core::str::FromStr;
+
+use iceoryx2::config::Config;
+use iceoryx2::prelude::{CallbackProgression, FileName, Node, NodeState, SemanticString, Service};
+
+use crate::error::WireError;
+use crate::ports::Transport;
+
+/// Maximum length of a run id, characters.
+pub const RUN_ID_MAX_LEN: usize = 32;
+
+/// Identifier of one run: 1–32 characters of `[a-z0-9_-]`.
+///
+/// It is the iceoryx2 prefix (`helirig_<id>_`) and the second component of every service name.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct RunId(String);
+
+impl RunId {
+    /// Validates `id`.
+    pub fn new(id: &str) -> Result<Self, WireError> {
+        let ok_char =
+            |c: char| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '-';
+        if id.is_empty() || id.len() > RUN_ID_MAX_LEN || !id.chars().all(ok_char) {
+            return Err(WireError::InvalidRunId { id: id.to_string() });
+        }
+        Ok(Self(id.to_string()))
+    }
+
+    /// A fresh id from the process id and the wall clock (unique on one machine).
+    pub fn generate() -> Self {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos() as u64)
+            .unwrap_or(0);
+        Self(format!(
+            "{}-{}",
+            base36(u64::from(std::process::id())),
+            base36(nanos)
+        ))
+    }
+
+    /// The id as text.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+fn base36(mut v: u64) -> String {
+    const DIGITS: &[u8; 36] = b"0123456789abcdefghijklmnopqrstuvwxyz";
+    let mut out = Vec::new();
+    loop {
+        out.push(DIGITS[(v % 36) as usize]);
+        v /= 36;
+        if v == 0 {
+            break;
+        }
+    }
+    out.reverse();
+    String::from_utf8(out).unwrap_or_default()
+}
+
+impl fmt::Display for RunId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl FromStr for RunId {
+    type Err = WireError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::new(s)
+    }
+}
+
+/// Everything a process needs to join a run; passed to children as one CLI argument
+/// (`--run <RunConfig>`, see [`RunConfig::to_arg`] / [`FromStr`]).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct RunConfig {
+    /// The run's id.
+    pub run_id: RunId,
+}
+
+impl RunConfig {
+    /// A config for `run_id`.
+    pub fn new(run_id: RunId) -> Self {
+        Self { run_id }
+    }
+
+    /// A config for a freshly generated run id.
+    pub fn generate() -> Self {
+        Self::new(RunId::generate())
+    }
+
+    /// The iceoryx2 prefix of this run: `helirig_<id>_`.
+    pub fn prefix(&self) -> String {
+        format!("helirig_{}_", self.run_id)
+    }
+
+    /// The CLI form (the run id); parse it back with `str::parse::<RunConfig>()`.
+    pub fn to_arg(&self) -> String {
+        self.run_id.to_string()
+    }
+
+    /// The iceoryx2 [`Config`] of this run: defaults (no config file is read) with the run's prefix.
+    pub fn iceoryx2_config(&self) -> Result<Config, WireError> {
+        let mut config = Config::default();
+        config.global.prefix =
+            FileName::new(self.prefix().as_bytes()).map_err(|e| WireError::Config {
+                reason: format!("prefix {:?} is not a valid file name: {e:?}", self.prefix()),
+            })?;
+        Ok(config)
+    }
+
+    /// Counts the nodes of this run that are alive, dead (stale) or inaccessible.
+    pub fn node_census(&self) -> Result<NodeCensus, WireError> {
+        let config = self.iceoryx2_config()?;
+        let mut census = NodeCensus::default();
+        Node::<Transport>::list(&config, |state| {
+            match state {
+                NodeState::Alive(_) => census.alive += 1,
+                NodeState::Dead(_) => census.dead += 1,
+                NodeState::Inaccessible(_) | NodeState::Undefined(_) => census.other += 1,
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(|e| WireError::Housekeeping {
+            reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
+        })?;
+        Ok(census)
+    }
+
+    /// Removes the stale resources of every dead node of this run (iceoryx2 dead-node cleanup).
+    /// Returns how many dead nodes were cleaned up.
+    pub fn cleanup_dead_nodes(&self) -> Result<usize, WireError> {
+        let config = self.iceoryx2_config()?;
+        let mut removed = 0;
+        let mut failures = Vec::new();
+        Node::<Transport>::list(&config, |state| {
+            if let NodeState::Dead(view) = state {
+                match view.try_remove_stale_resources() {
+                    Ok(()) => removed += 1,
+                    Err(e) => failures.push(format!("{e:?}")),
+                }
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(|e| WireError::Housekeeping {
+            reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
+        })?;
+        if failures.is_empty() {
+            Ok(removed)
+        } else {
+            Err(WireError::Housekeeping {
+                reason: format!(
+                    "run {}: {removed} dead node(s) cleaned, {} failed: {}",
+                    self.run_id,
+                    failures.len(),
+                    failures.join(", ")
+                ),
+            })
+        }
+    }
+
+    /// Names of all services that currently exist in this run (empty after a clean shutdown).
+    pub fn list_services(&self) -> Result<Vec<String>, WireError> {
+        let config = self.iceoryx2_config()?;
+        let mut names = Vec::new();
+        Transport::list(&config, |details| {
+            names.push(details.static_details.name().as_str().to_string());
+            CallbackProgression::Continue
+        })
+        .map_err(|e| WireError::Housekeeping {
+            reason: format!("listing services of run {} failed: {e:?}", self.run_id),
+        })?;
+        names.sort();
+        Ok(names)
+    }
+}
+
+impl fmt::Display for RunConfig {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.to_arg())
+    }
+}
+
+impl FromStr for RunConfig {
+    type Err = WireError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(Self::new(RunId::new(s)?))
+    }
+}
+
+/// Node counts of one run, from [`RunConfig::node_census`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NodeCensus {
+    /// Nodes whose process is alive.
+    pub alive: usize,
+    /// Nodes whose process died without cleaning up (stale resources).
+    pub dead: usize,
+    /// Nodes that could not be inspected (permissions, or in creation/destruction).
+    pub other: usize,
+}

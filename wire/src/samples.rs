@@ -1,0 +1,517 @@
+//! The `#[repr(C)]` samples that cross process boundaries, with their fixed sizes checked at compile time.
+//!
+//! Every struct is laid out without implicit padding (explicit `_reserved` fields instead), so a
+//! program in another language can mirror it field by field. Unused array slots are zero.
+
+use iceoryx2::prelude::ZeroCopySend;
+
+/// Version of the wire protocol. Bump it whenever a sample's layout or meaning changes; it is
+/// stored as the `helirig.wire_version` attribute of every service and checked on open.
+pub const WIRE_VERSION: u32 = 1;
+
+/// Capacity of the state arrays in samples (the R-50 model has 13 states).
+pub const MAX_STATES: usize = 16;
+
+/// Number of control inputs: lateral cyclic, longitudinal cyclic, pedal, collective (rad).
+pub const N_INPUTS: usize = 4;
+
+/// Number of measured outputs: body velocities u, v, w (ft/s).
+pub const N_OUTPUTS: usize = 3;
+
+/// `Tick::flags` bit: the run is stopping; nodes finish this tick and exit.
+pub const TICK_FLAG_STOP: u32 = 1 << 0;
+
+/// `Tick::flags` bit: the run is in lockstep mode (no wall-clock deadlines).
+pub const TICK_FLAG_LOCKSTEP: u32 = 1 << 1;
+
+/// Capacity of the controller-kind string in swap requests (`"lqi"`, `"hinf"`, ...).
+pub const KIND_LEN: usize = 16;
+
+/// Capacity of the reason string in swap responses.
+pub const REASON_LEN: usize = 96;
+
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+/// Copies `text` into a NUL-padded fixed buffer, truncated at a UTF-8 character boundary.
+pub fn encode_fixed_str<const N: usize>(text: &str) -> [u8; N] {
+    let mut out = [0u8; N];
+    let mut end = text.len().min(N);
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    out[..end].copy_from_slice(&text.as_bytes()[..end]);
+    out
+}
+
+/// Reads a NUL-padded fixed buffer back as text (up to the first NUL or invalid UTF-8 byte).
+pub fn decode_fixed_str(bytes: &[u8]) -> &str {
+    let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+    let bytes = &bytes[..end];
+    match core::str::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => core::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or_default(),
+    }
+}
+
+/// Common header of every sample.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.SampleHeader")]
+pub struct SampleHeader {
+    /// Tick index k (t = k·Ts).
+    pub tick: u64,
+    /// Simulated time of the tick, s.
+    pub sim_time_s: f64,
+    /// CLOCK_MONOTONIC time at which the sample was sent, ns (see [`crate::mono_now_ns`]).
+    pub sent_mono_ns: u64,
+    /// Per-run token issued by the supervisor; samples with another token are rejected.
+    pub run_token: u64,
+}
+
+impl SampleHeader {
+    /// A header for tick `tick` at `sim_time_s`, stamped with the current monotonic time.
+    pub fn new(tick: u64, sim_time_s: f64, run_token: u64) -> Self {
+        Self {
+            tick,
+            sim_time_s,
+            sent_mono_ns: crate::mono_now_ns(),
+            run_token,
+        }
+    }
+
+    /// Re-stamps `sent_mono_ns` with the current monotonic time (call right before sending).
+    pub fn stamp(&mut self) {
+        self.sent_mono_ns = crate::mono_now_ns();
+    }
+
+    /// True if the floating-point fields are finite.
+    pub fn is_finite(&self) -> bool {
+        self.sim_time_s.is_finite()
+    }
+}
+
+/// Supervisor → all: start of tick k (reference, injected noise, active controller).
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.Tick")]
+pub struct Tick {
+    /// Common header.
+    pub header: SampleHeader,
+    /// Velocity reference r_k in body axes (u, v, w), ft/s.
+    pub reference_body_ftps: [f64; N_OUTPUTS],
+    /// Process noise w_k; the first `process_noise_len` entries are used.
+    pub process_noise: [f64; MAX_STATES],
+    /// Measurement noise v_k on (u, v, w), ft/s.
+    pub measurement_noise_ftps: [f64; N_OUTPUTS],
+    /// Number of used entries in `process_noise` (N_INPUTS when noise enters at the inputs).
+    pub process_noise_len: u32,
+    /// Id of the controller whose commands the plant applies at this tick.
+    pub active_controller_id: u32,
+    /// Bit set of `TICK_FLAG_*`.
+    pub flags: u32,
+    /// Reserved, zero.
+    pub _reserved: u32,
+}
+
+impl Tick {
+    /// A tick with zero reference and noise.
+    pub fn new(header: SampleHeader, active_controller_id: u32) -> Self {
+        Self {
+            header,
+            reference_body_ftps: [0.0; N_OUTPUTS],
+            process_noise: [0.0; MAX_STATES],
+            measurement_noise_ftps: [0.0; N_OUTPUTS],
+            process_noise_len: 0,
+            active_controller_id,
+            flags: 0,
+            _reserved: 0,
+        }
+    }
+
+    /// The used part of `process_noise` (clamped to `MAX_STATES`).
+    pub fn process_noise(&self) -> &[f64] {
+        &self.process_noise[..(self.process_noise_len as usize).min(MAX_STATES)]
+    }
+
+    /// True if the STOP flag is set.
+    pub fn is_stop(&self) -> bool {
+        self.flags & TICK_FLAG_STOP != 0
+    }
+
+    /// True if every floating-point field is finite and `process_noise_len` is in range.
+    pub fn is_finite(&self) -> bool {
+        self.header.is_finite()
+            && all_finite(&self.reference_body_ftps)
+            && all_finite(&self.process_noise)
+            && all_finite(&self.measurement_noise_ftps)
+            && (self.process_noise_len as usize) <= MAX_STATES
+    }
+}
+
+/// Plant → estimator (and controllers): noisy outputs y_k = H x_k + v_k.
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.Measurement")]
+pub struct Measurement {
+    /// Common header.
+    pub header: SampleHeader,
+    /// Measured body velocities (u, v, w), ft/s.
+    pub y_body_ftps: [f64; N_OUTPUTS],
+}
+
+impl Measurement {
+    /// A measurement with the given outputs.
+    pub fn new(header: SampleHeader, y_body_ftps: [f64; N_OUTPUTS]) -> Self {
+        Self {
+            header,
+            y_body_ftps,
+        }
+    }
+
+    /// True if every floating-point field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.header.is_finite() && all_finite(&self.y_body_ftps)
+    }
+}
+
+/// Plant → supervisor (and full-state controllers): the true state and what was applied.
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.Truth")]
+pub struct Truth {
+    /// Common header.
+    pub header: SampleHeader,
+    /// True state x_k; the first `n_states` entries are used.
+    pub x: [f64; MAX_STATES],
+    /// Vehicle position in the world frame (x, y, z), ft.
+    pub position_world_ft: [f64; 3],
+    /// Attitude (φ, θ, ψ), rad.
+    pub attitude_rad: [f64; 3],
+    /// Input applied over the last step (lat, lon, ped, col), rad, after saturation.
+    pub applied_u_rad: [f64; N_INPUTS],
+    /// Tick of the `Command` that `applied_u_rad` came from.
+    pub applied_from_tick: u64,
+    /// Number of used entries in `x`.
+    pub n_states: u32,
+    /// 1 if the plant held the previous command (deadline miss or rejected command), else 0.
+    pub held: u32,
+    /// Bit i set if input i was saturated.
+    pub saturated_mask: u32,
+    /// Reserved, zero.
+    pub _reserved: u32,
+}
+
+impl Truth {
+    /// A truth sample with the given state (truncated to `MAX_STATES`), everything else zero.
+    pub fn new(header: SampleHeader, x: &[f64]) -> Self {
+        let mut s = Self {
+            header,
+            x: [0.0; MAX_STATES],
+            position_world_ft: [0.0; 3],
+            attitude_rad: [0.0; 3],
+            applied_u_rad: [0.0; N_INPUTS],
+            applied_from_tick: 0,
+            n_states: 0,
+            held: 0,
+            saturated_mask: 0,
+            _reserved: 0,
+        };
+        let n = x.len().min(MAX_STATES);
+        s.x[..n].copy_from_slice(&x[..n]);
+        s.n_states = n as u32;
+        s
+    }
+
+    /// The used part of `x`.
+    pub fn x(&self) -> &[f64] {
+        &self.x[..(self.n_states as usize).min(MAX_STATES)]
+    }
+
+    /// True if every floating-point field is finite and `n_states` is in range.
+    pub fn is_finite(&self) -> bool {
+        self.header.is_finite()
+            && all_finite(&self.x)
+            && all_finite(&self.position_world_ft)
+            && all_finite(&self.attitude_rad)
+            && all_finite(&self.applied_u_rad)
+            && (self.n_states as usize) <= MAX_STATES
+    }
+}
+
+/// Estimator → controllers: the Kalman estimate x̂_k.
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.Estimate")]
+pub struct Estimate {
+    /// Common header.
+    pub header: SampleHeader,
+    /// State estimate x̂_k; the first `n_states` entries are used.
+    pub x_hat: [f64; MAX_STATES],
+    /// Diagonal of the error covariance P_k.
+    pub p_diag: [f64; MAX_STATES],
+    /// Innovation y_k − H x̂_k⁻ on (u, v, w), ft/s.
+    pub innovation_ftps: [f64; N_OUTPUTS],
+    /// Number of used entries in `x_hat` and `p_diag`.
+    pub n_states: u32,
+    /// Reserved, zero.
+    pub _reserved: u32,
+}
+
+impl Estimate {
+    /// An estimate with the given state and covariance diagonal (truncated to `MAX_STATES`).
+    pub fn new(header: SampleHeader, x_hat: &[f64], p_diag: &[f64]) -> Self {
+        let mut s = Self {
+            header,
+            x_hat: [0.0; MAX_STATES],
+            p_diag: [0.0; MAX_STATES],
+            innovation_ftps: [0.0; N_OUTPUTS],
+            n_states: 0,
+            _reserved: 0,
+        };
+        let n = x_hat.len().min(MAX_STATES);
+        s.x_hat[..n].copy_from_slice(&x_hat[..n]);
+        let m = p_diag.len().min(MAX_STATES);
+        s.p_diag[..m].copy_from_slice(&p_diag[..m]);
+        s.n_states = n as u32;
+        s
+    }
+
+    /// The used part of `x_hat`.
+    pub fn x_hat(&self) -> &[f64] {
+        &self.x_hat[..(self.n_states as usize).min(MAX_STATES)]
+    }
+
+    /// True if every floating-point field is finite and `n_states` is in range.
+    pub fn is_finite(&self) -> bool {
+        self.header.is_finite()
+            && all_finite(&self.x_hat)
+            && all_finite(&self.p_diag)
+            && all_finite(&self.innovation_ftps)
+            && (self.n_states as usize) <= MAX_STATES
+    }
+}
+
+/// Controller → plant: the command u_k (several controllers publish; the plant applies the active one).
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.Command")]
+pub struct Command {
+    /// Common header.
+    pub header: SampleHeader,
+    /// Commanded inputs (lat, lon, ped, col), rad, before the plant's saturation.
+    pub u_rad: [f64; N_INPUTS],
+    /// A norm of the controller's internal state (for bumpless-transfer consistency checks).
+    pub internal_state_norm: f64,
+    /// Id of the publishing controller (assigned by the supervisor).
+    pub controller_id: u32,
+    /// Reserved, zero.
+    pub _reserved: u32,
+}
+
+impl Command {
+    /// A command from controller `controller_id`.
+    pub fn new(header: SampleHeader, controller_id: u32, u_rad: [f64; N_INPUTS]) -> Self {
+        Self {
+            header,
+            u_rad,
+            internal_state_norm: 0.0,
+            controller_id,
+            _reserved: 0,
+        }
+    }
+
+    /// True if every floating-point field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.header.is_finite() && all_finite(&self.u_rad) && self.internal_state_norm.is_finite()
+    }
+}
+
+/// What a [`Control`] sample asks of a node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u32)]
+pub enum ControlKind {
+    /// Finish the current tick and exit.
+    Stop = 1,
+    /// Publish commands in shadow (not applied) from `Control::from_tick`.
+    Shadow = 2,
+    /// The controller becomes active at `Control::from_tick`.
+    Activate = 3,
+}
+
+impl ControlKind {
+    /// Decodes the wire value, `None` if unknown.
+    pub fn from_u32(value: u32) -> Option<Self> {
+        match value {
+            1 => Some(Self::Stop),
+            2 => Some(Self::Shadow),
+            3 => Some(Self::Activate),
+            _ => None,
+        }
+    }
+}
+
+/// Supervisor → nodes: lifecycle orders addressed to one controller id (or all, id 0).
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.Control")]
+pub struct Control {
+    /// Common header.
+    pub header: SampleHeader,
+    /// Tick from which the order applies.
+    pub from_tick: u64,
+    /// A [`ControlKind`] as u32.
+    pub kind: u32,
+    /// Addressed controller id; 0 addresses every node.
+    pub controller_id: u32,
+}
+
+impl Control {
+    /// An order of `kind` for `controller_id` from `from_tick`.
+    pub fn new(
+        header: SampleHeader,
+        kind: ControlKind,
+        controller_id: u32,
+        from_tick: u64,
+    ) -> Self {
+        Self {
+            header,
+            from_tick,
+            kind: kind as u32,
+            controller_id,
+        }
+    }
+
+    /// The decoded kind, `None` if the value is unknown.
+    pub fn kind(&self) -> Option<ControlKind> {
+        ControlKind::from_u32(self.kind)
+    }
+
+    /// True if every floating-point field is finite and the kind is known.
+    pub fn is_finite(&self) -> bool {
+        self.header.is_finite() && self.kind().is_some()
+    }
+}
+
+/// `helirig swap` → supervisor: request to swap the active controller.
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.SwapRequest")]
+pub struct SwapRequest {
+    /// Target controller kind, NUL-padded (`"lqi"`, `"lqgi"`, `"h2"`, `"hinf"`, `"mixed"`).
+    pub kind: [u8; KIND_LEN],
+    /// Requested simulated time of the swap, s; negative means as soon as possible.
+    pub at_sim_time_s: f64,
+    /// Reserved, zero.
+    pub _reserved: u64,
+}
+
+impl SwapRequest {
+    /// A request to swap to `kind` as soon as possible.
+    pub fn new(kind: &str) -> Self {
+        Self {
+            kind: encode_fixed_str(kind),
+            at_sim_time_s: -1.0,
+            _reserved: 0,
+        }
+    }
+
+    /// The target kind as text.
+    pub fn kind(&self) -> &str {
+        decode_fixed_str(&self.kind)
+    }
+
+    /// True if every floating-point field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.at_sim_time_s.is_finite()
+    }
+}
+
+/// Supervisor → `helirig swap`: outcome of a swap request.
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("helirig.SwapResponse")]
+pub struct SwapResponse {
+    /// Tick at which the new controller became active (0 if not).
+    pub tick: u64,
+    /// Controller kind active before, NUL-padded.
+    pub from_kind: [u8; KIND_LEN],
+    /// Controller kind requested, NUL-padded.
+    pub to_kind: [u8; KIND_LEN],
+    /// Human-readable reason (failure cause, or "ok"), NUL-padded.
+    pub reason: [u8; REASON_LEN],
+    /// 1 if the swap happened, 0 if it failed.
+    pub ok: u32,
+    /// Reserved, zero.
+    pub _reserved: u32,
+}
+
+impl SwapResponse {
+    /// A response; `reason` is truncated to `REASON_LEN` bytes.
+    pub fn new(ok: bool, tick: u64, from_kind: &str, to_kind: &str, reason: &str) -> Self {
+        Self {
+            tick,
+            from_kind: encode_fixed_str(from_kind),
+            to_kind: encode_fixed_str(to_kind),
+            reason: encode_fixed_str(reason),
+            ok: u32::from(ok),
+            _reserved: 0,
+        }
+    }
+
+    /// True if the swap happened.
+    pub fn is_ok(&self) -> bool {
+        self.ok != 0
+    }
+
+    /// The reason as text.
+    pub fn reason(&self) -> &str {
+        decode_fixed_str(&self.reason)
+    }
+
+    /// True (no floating-point fields); present for uniformity.
+    pub fn is_finite(&self) -> bool {
+        true
+    }
+}
+
+/// Size of [`SampleHeader`], bytes.
+pub const SAMPLE_HEADER_SIZE: usize = 32;
+/// Size of [`Tick`], bytes.
+pub const TICK_SIZE: usize = 224;
+/// Size of [`Measurement`], bytes.
+pub const MEASUREMENT_SIZE: usize = 56;
+/// Size of [`Truth`], bytes.
+pub const TRUTH_SIZE: usize = 264;
+/// Size of [`Estimate`], bytes.
+pub const ESTIMATE_SIZE: usize = 320;
+/// Size of [`Command`], bytes.
+pub const COMMAND_SIZE: usize = 80;
+/// Size of [`Control`], bytes.
+pub const CONTROL_SIZE: usize = 48;
+/// Size of [`SwapRequest`], bytes.
+pub const SWAP_REQUEST_SIZE: usize = 32;
+/// Size of [`SwapResponse`], bytes.
+pub const SWAP_RESPONSE_SIZE: usize = 144;
+
+const _: () = {
+    use core::mem::{align_of, size_of};
+    assert!(size_of::<SampleHeader>() == SAMPLE_HEADER_SIZE);
+    assert!(size_of::<Tick>() == TICK_SIZE);
+    assert!(size_of::<Measurement>() == MEASUREMENT_SIZE);
+    assert!(size_of::<Truth>() == TRUTH_SIZE);
+    assert!(size_of::<Estimate>() == ESTIMATE_SIZE);
+    assert!(size_of::<Command>() == COMMAND_SIZE);
+    assert!(size_of::<Control>() == CONTROL_SIZE);
+    assert!(size_of::<SwapRequest>() == SWAP_REQUEST_SIZE);
+    assert!(size_of::<SwapResponse>() == SWAP_RESPONSE_SIZE);
+    assert!(align_of::<Tick>() == 8);
+    assert!(align_of::<Measurement>() == 8);
+    assert!(align_of::<Truth>() == 8);
+    assert!(align_of::<Estimate>() == 8);
+    assert!(align_of::<Command>() == 8);
+    assert!(align_of::<Control>() == 8);
+    assert!(align_of::<SwapRequest>() == 8);
+    assert!(align_of::<SwapResponse>() == 8);
+};
