@@ -6,6 +6,8 @@ use std::process::ExitCode;
 
 /// Exit code for a bad configuration or bad arguments (clap uses 2 for bad flags too).
 const EXIT_USAGE: u8 = 2;
+/// Exit code of a run ended by Ctrl-C (128 + SIGINT), as shells report it.
+const EXIT_INTERRUPTED: u8 = 130;
 
 #[derive(Parser)]
 #[command(
@@ -29,6 +31,70 @@ enum Command {
     Model(ModelArgs),
     /// Design a controller (or only the Kalman filter) and show gains, poles, norms, γ.
     Design(DesignArgs),
+    /// Fly a scenario: plant, estimator and controller as separate processes over iceoryx2.
+    Run(RunArgs),
+    /// Internal: one node process of a running rig (started by `helirig run`).
+    #[command(hide = true)]
+    Node(NodeArgs),
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// A shipped scenario (helix, steps) or a scenario file.
+    #[arg(long, default_value = supervisor::scenario::DEFAULT_SCENARIO, value_name = "NAME|FILE")]
+    scenario: String,
+    /// Override the scenario's controller: lqi, lqgi, h2, hinf, mixed.
+    #[arg(long, value_name = "KIND")]
+    controller: Option<String>,
+    /// Override the scenario's model (a shipped name or a path).
+    #[arg(long, value_name = "NAME|FILE")]
+    model: Option<String>,
+    /// Step as fast as the processes allow, bit-for-bit deterministic for a seed.
+    #[arg(long)]
+    lockstep: bool,
+    /// Override the scenario's noise seed.
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Override the scenario's duration, seconds.
+    #[arg(long, value_name = "S", value_parser = positive_seconds)]
+    duration: Option<f64>,
+    /// Inject process and measurement noise (on) or fly noise-free (off).
+    #[arg(long, value_name = "on|off", value_parser = ["on", "off"])]
+    noise: Option<String>,
+    /// Write the run summary as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    summary_json: Option<std::path::PathBuf>,
+    /// Write every tick's samples to this file (bincode, versioned header).
+    #[arg(long, value_name = "FILE.bin")]
+    record: Option<std::path::PathBuf>,
+    /// Do not print the live progress line.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(clap::Args)]
+struct NodeArgs {
+    /// plant, estimator or controller.
+    #[arg(value_parser = ["plant", "estimator", "controller"])]
+    role: String,
+    /// The run's isolation argument, from the supervisor.
+    #[arg(long)]
+    run: String,
+    /// The run token.
+    #[arg(long)]
+    token: u64,
+    /// The run configuration, JSON.
+    #[arg(long)]
+    config: String,
+    /// Spin before blocking, µs.
+    #[arg(long, default_value_t = 0)]
+    spin_us: u64,
+    /// Controller kind.
+    #[arg(long)]
+    kind: Option<String>,
+    /// Controller wire id.
+    #[arg(long, default_value_t = 1)]
+    id: u32,
 }
 
 #[derive(clap::Args)]
@@ -71,17 +137,29 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
+            if err.is::<Interrupted>() {
+                return ExitCode::from(EXIT_INTERRUPTED);
+            }
             eprintln!("error: {err:#}");
             // A bad file or flag is the user's to fix: exit 2, as clap does for bad flags.
             let usage = err.chain().any(|e| {
                 e.is::<plant::ModelFileError>()
                     || e.is::<supervisor::ScenarioError>()
                     || e.is::<UsageError>()
+                    || e.downcast_ref::<supervisor::SetupError>()
+                        .is_some_and(|s| s.is_user_error())
+                    || e.downcast_ref::<supervisor::launch::LaunchError>()
+                        .is_some_and(|l| l.is_user_error())
             });
             ExitCode::from(if usage { EXIT_USAGE } else { 1 })
         }
     }
 }
+
+/// The run was stopped by Ctrl-C or SIGTERM after writing its outputs: exit code 130.
+#[derive(Debug, thiserror::Error)]
+#[error("interrupted")]
+struct Interrupted;
 
 /// A flag value that clap cannot check by itself: exit code 2.
 #[derive(Debug, thiserror::Error)]
@@ -113,6 +191,8 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Model(args) => model(&args),
         Command::Design(args) => design(&args),
+        Command::Run(args) => run_cmd(&args),
+        Command::Node(args) => node(&args),
     }
 }
 
@@ -162,5 +242,69 @@ fn design(args: &DesignArgs) -> Result<()> {
             supervisor::report::design_text(&setup, design.as_ref(), design_time_s)?
         );
     }
+    Ok(())
+}
+
+fn run_cmd(args: &RunArgs) -> Result<()> {
+    let (scenario, _) = supervisor::Scenario::load(&args.scenario)?;
+    let mut config = supervisor::RunConfig::from_scenario(&scenario);
+    if let Some(k) = &args.controller {
+        config.controller.kind = parse_kind(k)?;
+    }
+    if let Some(m) = &args.model {
+        config.model = m.clone();
+    }
+    if let Some(seed) = args.seed {
+        config.seed = seed;
+    }
+    if let Some(d) = args.duration {
+        config.duration_s = d;
+    }
+    if let Some(n) = &args.noise {
+        config.noise.enabled = n == "on";
+    }
+    let request = supervisor::launch::RunRequest {
+        config,
+        lockstep: args.lockstep,
+        summary_json: args.summary_json.clone(),
+        record: args.record.clone(),
+        progress: !args.quiet,
+        exe: std::env::current_exe()?,
+    };
+    let report = supervisor::launch::run(&request)?;
+    println!("{}", supervisor::launch::table(&report.summary));
+    if let Some(p) = &args.record {
+        println!("recording: {}", p.display());
+    }
+    if let Some(p) = &args.summary_json {
+        println!("summary: {}", p.display());
+    }
+    if let Some(f) = &report.outcome.fatal {
+        anyhow::bail!("the run ended early: {f}");
+    }
+    if report.outcome.interrupted {
+        eprintln!(
+            "interrupted: the recording holds the {} ticks flown",
+            report.summary.ticks
+        );
+        return Err(Interrupted.into());
+    }
+    Ok(())
+}
+
+fn node(args: &NodeArgs) -> Result<()> {
+    use supervisor::launch::NodeRole;
+    let role = match args.role.as_str() {
+        "plant" => NodeRole::Plant,
+        "estimator" => NodeRole::Estimator,
+        _ => {
+            let kind = parse_kind(args.kind.as_deref().unwrap_or("lqi"))?;
+            NodeRole::Controller { kind, id: args.id }
+        }
+    };
+    let run: wire::RunConfig = args.run.parse()?;
+    let spin = std::time::Duration::from_micros(args.spin_us);
+    let (_, counters) = supervisor::launch::run_node(role, &run, args.token, &args.config, spin)?;
+    println!("{counters}");
     Ok(())
 }

@@ -2,8 +2,13 @@
 //! the CLI, the supervisor and the controller node use.
 
 use crate::lqi::{self, LqiWeights};
+use crate::mixed::{self, MixedWeights};
+pub use crate::robust::DesignInput;
+use crate::robust::PlantWeights;
+use crate::robust_design::{self, HinfWeights};
 use crate::runtime::{Measurement, RuntimeForm};
-use lti::{LtiError, StateSpace};
+use lti::LtiError;
+use lti::synth::GeneralizedPlant;
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 
@@ -61,13 +66,23 @@ impl std::fmt::Display for Kind {
     }
 }
 
-/// All design weights, as the scenario's `[weights]` table; every default is the paper's.
+/// All design weights, as the scenario's `[weights]` table; each default is documented on its
+/// field as the paper's or as helirig's choice.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DesignWeights {
     /// LQI / LQGI weights (paper eq. 24).
     #[serde(default)]
     pub lqi: LqiWeights,
+    /// H2 generalized-plant weights (`[weights.h2]`; defaults: the LQI ones).
+    #[serde(default)]
+    pub h2: PlantWeights,
+    /// H∞ weights and γ-iteration (`[weights.hinf]`).
+    #[serde(default)]
+    pub hinf: HinfWeights,
+    /// Mixed H2/H∞ weights, α, β and method (`[weights.mixed]`).
+    #[serde(default)]
+    pub mixed: MixedWeights,
 }
 
 /// A compiled design with what the user is shown about it.
@@ -81,23 +96,37 @@ pub struct Design {
     pub k: Option<DMatrix<f64>>,
     /// Closed-loop eigenvalues (discrete, at the loop's Ts), sorted.
     pub closed_loop_eigenvalues: Vec<Complex<f64>>,
-    /// Achieved γ of an H∞ or mixed design.
+    /// γ of an H∞ or mixed design: the bound the controller was built for (H∞:
+    /// `gamma_margin · γ_opt`; mixed: the chosen γ, or the LMI's bound).
     pub gamma: Option<f64>,
+    /// γ_opt of the H∞ γ-iteration (feasible end of the bisection), where one was run.
+    pub gamma_opt: Option<f64>,
     /// H2 norm of the design's closed loop (generalized plant), where defined.
     pub h2_norm: Option<f64>,
     /// H∞ norm of the design's closed loop (generalized plant), where defined.
     pub hinf_norm: Option<f64>,
+    /// The continuous generalized plant of an H2 / H∞ / mixed design (norms are of
+    /// `F_l(P, K)` with the continuous controller K, before Tustin).
+    pub generalized_plant: Option<GeneralizedPlant>,
 }
 
-/// Designs `kind` for the discrete plant. LQGI's closed-loop eigenvalues here are those of the
-/// LQI part; the estimator's are reported by the estimator design (separation principle).
+/// Designs `kind`. LQI / LQGI use the discrete plant; H2, H∞ and mixed are designed in
+/// continuous time on the tracking generalized plant ([`crate::robust`]) and discretized by
+/// Tustin at the loop's Ts. LQGI's closed-loop eigenvalues here are those of the LQI part; the
+/// estimator's are reported by the estimator design (separation principle). Every design's
+/// `closed_loop_eigenvalues` are of the discrete, unsaturated loop.
 ///
 /// # Errors
-/// The design's numerical errors, and [`LtiError::Argument`] for a kind not built yet.
-pub fn design(kind: Kind, plant: &StateSpace, weights: &DesignWeights) -> Result<Design, LtiError> {
+/// The design's numerical errors (naming the failed condition), and the rejection of a
+/// design whose discrete closed loop is not Schur stable.
+pub fn design(
+    kind: Kind,
+    input: &DesignInput<'_>,
+    weights: &DesignWeights,
+) -> Result<Design, LtiError> {
     match kind {
         Kind::Lqi | Kind::Lqgi => {
-            let d = lqi::design(plant, &weights.lqi)?;
+            let d = lqi::design(input.discrete, &weights.lqi)?;
             let mut form = d.form;
             if kind == Kind::Lqgi {
                 form.measurement = Measurement::Estimate;
@@ -108,14 +137,14 @@ pub fn design(kind: Kind, plant: &StateSpace, weights: &DesignWeights) -> Result
                 k: Some(d.k),
                 closed_loop_eigenvalues: d.closed_loop_eigenvalues,
                 gamma: None,
+                gamma_opt: None,
                 h2_norm: None,
                 hinf_norm: None,
+                generalized_plant: None,
             })
         }
-        Kind::H2 | Kind::Hinf | Kind::Mixed => Err(LtiError::Argument {
-            name: "controller kind",
-            value: f64::from(kind.id()),
-            reason: "H2, H∞ and mixed designs are not built yet",
-        }),
+        Kind::H2 => robust_design::h2_design(input, &weights.h2),
+        Kind::Hinf => robust_design::hinf_design(input, &weights.hinf),
+        Kind::Mixed => mixed::mixed_design(input, &weights.mixed),
     }
 }

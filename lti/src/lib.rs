@@ -16,6 +16,7 @@ pub mod lyap;
 pub mod norms;
 pub mod sim;
 pub mod ss;
+pub mod synth;
 
 pub use error::LtiError;
 pub use ss::{Domain, StateSpace};

@@ -4,8 +4,10 @@
 
 pub mod fig1;
 pub mod model;
+pub mod node;
 pub mod params;
 pub mod report;
+pub mod run;
 pub mod sim;
 pub mod source;
 

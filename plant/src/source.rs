@@ -18,7 +18,7 @@ pub const DEFAULT_MODEL: &str = "r50-cruise";
 #[derive(Debug, thiserror::Error)]
 pub enum ModelFileError {
     /// The file could not be read.
-    #[error("{path}: cannot read model file: {source}")]
+    #[error("{path}: cannot read model file")]
     Io {
         /// The path as given.
         path: String,

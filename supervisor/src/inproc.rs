@@ -8,6 +8,9 @@ use crate::setup::{Setup, SetupError};
 use controller::{Kind, Measurement};
 use nalgebra::DVector;
 
+/// Wire id of the first controller of a run (the rig numbers controller processes from 1).
+pub const FIRST_CONTROLLER_ID: u32 = 1;
+
 /// Flies `setup`'s scenario with controller `kind` for `ticks` ticks and returns every tick.
 ///
 /// # Errors
@@ -64,7 +67,7 @@ pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, Set
             applied_rad: applied.u_rad,
             held: applied.held,
             saturated_mask: applied.saturated_mask,
-            controller_id: kind.id(),
+            controller_id: FIRST_CONTROLLER_ID,
             position_world_ft: position,
             attitude_rad: attitude,
             target_world_ft: target.position_world_ft(),

@@ -3,10 +3,14 @@
 #![deny(unsafe_code)]
 
 pub mod inproc;
+pub mod launch;
 pub mod noise;
+pub mod progress;
 pub mod record;
+pub mod recording;
 pub mod reference;
 pub mod report;
+pub mod rig;
 pub mod scenario;
 pub mod setup;
 pub mod summary;

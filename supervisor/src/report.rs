@@ -42,6 +42,24 @@ pub fn design_json(
         if let (Some(kk), Some(obj)) = (&d.k, c.as_object_mut()) {
             obj.insert("k".to_owned(), json!(rows(kk)));
         }
+        if let Some(obj) = c.as_object_mut() {
+            obj.insert("gamma_opt".to_owned(), json!(d.gamma_opt));
+            if let Some(p) = &d.generalized_plant {
+                obj.insert(
+                    "generalized_plant".to_owned(),
+                    json!({
+                        "a": rows(&p.a), "b1": rows(&p.b1), "b2": rows(&p.b2),
+                        "c1": rows(&p.c1), "c2": rows(&p.c2),
+                        "d11": rows(&p.d11), "d12": rows(&p.d12),
+                        "d21": rows(&p.d21), "d22": rows(&p.d22),
+                    }),
+                );
+                obj.insert(
+                    "discretization".to_owned(),
+                    json!("continuous design; controller by Tustin at ts, integrators z[k+1] = z[k] + ts·(r − y)"),
+                );
+            }
+        }
         if let Some(obj) = out.as_object_mut() {
             obj.insert("controller".to_owned(), c);
         }
@@ -104,8 +122,14 @@ pub fn design_text(
             s += &format_matrix("A_c", &d.form.ac, &nc, &nc);
             s += &format_matrix("C_c", &d.form.cc, &inputs, &nc);
         }
+        if d.generalized_plant.is_some() {
+            s += "designed in continuous time on the tracking generalized plant (w = [r; d; n_y; n_z], \
+                  z = [Qz½z; Qy½y; R½u], y = [z; y]); controller discretized by Tustin at Ts, \
+                  integrators z[k+1] = z[k] + Ts (r − y); norms are of the continuous closed loop\n";
+        }
         for (label, v) in [
             ("γ", d.gamma),
+            ("γ_opt", d.gamma_opt),
             ("H2 norm", d.h2_norm),
             ("H∞ norm", d.hinf_norm),
         ] {

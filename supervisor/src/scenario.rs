@@ -180,7 +180,7 @@ impl Default for EstimatorSettings {
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// Not readable.
-    #[error("{path}: cannot read scenario file: {source}")]
+    #[error("{path}: cannot read scenario file")]
     Io {
         /// The path.
         path: String,

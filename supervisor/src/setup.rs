@@ -81,6 +81,13 @@ pub enum SetupError {
     },
 }
 
+impl SetupError {
+    /// Whether the user's input (a model file) is at fault rather than the numerics.
+    pub fn is_user_error(&self) -> bool {
+        matches!(self, SetupError::Model(_))
+    }
+}
+
 /// The built pieces of a run.
 #[derive(Debug, Clone)]
 pub struct Setup {
@@ -145,7 +152,16 @@ impl Setup {
     /// # Errors
     /// [`SetupError::Design`].
     pub fn design(&self, kind: Kind) -> Result<Design, SetupError> {
-        controller::design::design(kind, &self.plant, &self.config.weights).map_err(|source| {
+        let n = &self.config.noise;
+        let input = controller::robust::DesignInput {
+            continuous: &self.model.continuous,
+            discrete: &self.plant,
+            process_sigma: n.design_process_sigma.unwrap_or(n.process_sigma),
+            measurement_sigma_ftps: n
+                .design_measurement_sigma_ftps
+                .unwrap_or(n.measurement_sigma_ftps),
+        };
+        controller::design::design(kind, &input, &self.config.weights).map_err(|source| {
             SetupError::Design {
                 what: format!("{kind} design"),
                 source,

@@ -87,3 +87,105 @@ impl Metrics {
         }
     }
 }
+
+/// p50, p99 and max of a sample of values.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Percentiles {
+    /// Median.
+    pub p50: f64,
+    /// 99th percentile.
+    pub p99: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl Percentiles {
+    /// Percentiles (nearest rank) of `values`; all zero for an empty sample.
+    pub fn of(values: &[f64]) -> Self {
+        if values.is_empty() {
+            return Self::default();
+        }
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let rank = |p: f64| v[((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+        Self {
+            p50: rank(0.50),
+            p99: rank(0.99),
+            max: v[v.len() - 1],
+        }
+    }
+}
+
+/// One swap of the active controller (filled by the live-swap work; empty otherwise).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SwapSummary {
+    /// Tick from which the new controller was active (or the request tick, if refused).
+    pub tick: u64,
+    /// Kind before.
+    pub from: String,
+    /// Kind requested.
+    pub to: String,
+    /// Whether it happened.
+    pub ok: bool,
+    /// Why not, or "ok".
+    pub reason: String,
+}
+
+/// The `--summary-json` contract of DESIGN.md, plus a few descriptive keys.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Ticks recorded.
+    pub ticks: u64,
+    /// Ticks at which the plant applied a held command.
+    pub held_ticks: u64,
+    /// Commands that did not reach the plant before the next tick was due.
+    pub deadline_misses: u64,
+    /// Samples refused by the nodes (token, non-finite, range).
+    pub rejected_samples: u64,
+    /// Swaps.
+    pub swaps: Vec<SwapSummary>,
+    /// Node restarts.
+    pub restarts: u64,
+    /// Controller kind active at the end.
+    pub controller: String,
+    /// Noise seed.
+    pub seed: u64,
+    /// RMS tracking error, ft/s.
+    pub rms_error: Uvw,
+    /// Largest applied input, rad.
+    pub max_abs_input_rad: Inputs,
+    /// Largest control-law demand before the ±30° limit, rad.
+    pub max_abs_demand_rad: Inputs,
+    /// Fraction of ticks with an input at its limit.
+    pub saturated_fraction: f64,
+    /// Tick sent → command applied, µs.
+    pub loop_latency_us: Percentiles,
+    /// Tick send time − deadline, µs (zero in lockstep).
+    pub tick_jitter_us: Percentiles,
+    /// Wall-clock time of the flight, s.
+    pub wall_time_s: f64,
+    /// Ticks per wall-clock second.
+    pub ticks_per_s: f64,
+    /// Vehicle position at the end, ft.
+    pub final_position_ft: [f64; 3],
+    /// `lockstep` or `real_time`.
+    pub mode: String,
+    /// The run id.
+    pub run_id: String,
+    /// Scenario name.
+    pub scenario: String,
+    /// Records with a part missing.
+    pub incomplete_records: u64,
+    /// Ended early by Ctrl-C / SIGTERM.
+    pub interrupted: bool,
+    /// Ended early because a node died.
+    pub fatal: Option<String>,
+}
+
+/// Sums the `rejected` counters the nodes printed at exit.
+pub fn rejected_total(exits: &[crate::rig::children::NodeExit]) -> u64 {
+    exits
+        .iter()
+        .filter_map(|e| e.counters.as_ref()?.get("rejected")?.as_u64())
+        .sum()
+}

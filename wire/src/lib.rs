@@ -5,17 +5,21 @@
 //! needs this crate (or its C mirror of [`samples`]) to join a run.
 #![deny(unsafe_code)]
 
+pub mod endpoint;
 pub mod error;
 pub mod names;
 pub mod ports;
 pub mod run;
 pub mod samples;
+pub mod wake;
 
+pub use endpoint::{Endpoint, ExitReason};
 pub use error::WireError;
-pub use names::{Role, ServiceNames, Topic};
+pub use names::{APPLIED_EVENT, READY_BASE, Role, ServiceNames, Topic};
 pub use ports::{Transport, WireSample};
 pub use run::{NodeCensus, RunConfig, RunId};
 pub use samples::*;
+pub use wake::Waiter;
 
 /// Current CLOCK_MONOTONIC time, ns; comparable across the processes of one machine.
 /// Returns 0 if the clock cannot be read.

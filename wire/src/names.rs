@@ -56,6 +56,14 @@ impl Topic {
     }
 }
 
+/// Event id a node sends on the supervisor's wake event once all its ports are open
+/// (`READY_BASE + role index`); the supervisor starts tick 0 only when every node is ready.
+pub const READY_BASE: usize = 64;
+
+/// Event id the plant sends on the supervisor's wake event when it has applied the command of a
+/// tick (the lockstep clock sends the next tick on it).
+pub const APPLIED_EVENT: usize = 32;
+
 /// The processes of a run; each one has its own wake event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Role {
@@ -77,6 +85,11 @@ impl Role {
         Role::Estimator,
         Role::Controller,
     ];
+
+    /// The event id of this role's readiness notification.
+    pub fn ready_event_id(self) -> EventId {
+        EventId::new(READY_BASE + self as usize)
+    }
 
     /// The role's name as used in service names and node names.
     pub fn as_str(self) -> &'static str {

@@ -359,3 +359,13 @@ pub fn receive_latest<T: WireSample>(
     }
     Ok(latest)
 }
+
+/// Receives the next queued sample, oldest first. `None` if none.
+pub fn receive_next<T: WireSample>(
+    subscriber: &Subscriber<Transport, T, ()>,
+) -> Result<Option<T>, WireError> {
+    Ok(subscriber
+        .receive()
+        .map_err(|e| service_err(T::TOPIC.as_str(), "receive", e))?
+        .map(|sample| *sample))
+}

@@ -164,6 +164,30 @@ impl RunConfig {
         }
     }
 
+    /// Ends the run's iceoryx2 domain: cleans dead nodes, and, when no node of the run is left,
+    /// removes the domain's management segment, which iceoryx2 creates per prefix and never
+    /// removes by itself. Returns whether the segment was removed (false while a node is alive).
+    pub fn close_domain(&self) -> Result<bool, WireError> {
+        self.cleanup_dead_nodes()?;
+        let census = self.node_census()?;
+        if census.alive + census.dead + census.other > 0 {
+            return Ok(false);
+        }
+        let config = self.iceoryx2_config()?;
+        // SAFETY: iceoryx2 requires that no process uses this domain. The domain is this run's
+        // own prefix, its supervisor calls this after reaping every node process it started, and
+        // the census just above found no node (alive, dead or in creation) left in it.
+        #[allow(unsafe_code)]
+        let removed =
+            unsafe { iceoryx2::testing::remove_global_mgmt_segment::<Transport>(&config) };
+        removed.map_err(|e| WireError::Housekeeping {
+            reason: format!(
+                "run {}: removing the domain segment failed: {e:?}",
+                self.run_id
+            ),
+        })
+    }
+
     /// Names of all services that currently exist in this run (empty after a clean shutdown).
     pub fn list_services(&self) -> Result<Vec<String>, WireError> {
         let config = self.iceoryx2_config()?;

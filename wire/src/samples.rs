@@ -193,6 +193,8 @@ pub struct Truth {
     pub applied_u_rad: [f64; N_INPUTS],
     /// Tick of the `Command` that `applied_u_rad` came from.
     pub applied_from_tick: u64,
+    /// CLOCK_MONOTONIC time at which the plant applied that command, ns.
+    pub applied_mono_ns: u64,
     /// Number of used entries in `x`.
     pub n_states: u32,
     /// 1 if the plant held the previous command (deadline miss or rejected command), else 0.
@@ -213,6 +215,7 @@ impl Truth {
             attitude_rad: [0.0; 3],
             applied_u_rad: [0.0; N_INPUTS],
             applied_from_tick: 0,
+            applied_mono_ns: 0,
             n_states: 0,
             held: 0,
             saturated_mask: 0,
@@ -302,6 +305,8 @@ pub struct Command {
     pub header: SampleHeader,
     /// Commanded inputs (lat, lon, ped, col), rad, before the plant's saturation.
     pub u_rad: [f64; N_INPUTS],
+    /// What the control law asked for before the controller's own ±30° limit, rad.
+    pub demand_rad: [f64; N_INPUTS],
     /// A norm of the controller's internal state (for bumpless-transfer consistency checks).
     pub internal_state_norm: f64,
     /// Id of the publishing controller (assigned by the supervisor).
@@ -316,6 +321,7 @@ impl Command {
         Self {
             header,
             u_rad,
+            demand_rad: u_rad,
             internal_state_norm: 0.0,
             controller_id,
             _reserved: 0,
@@ -324,7 +330,10 @@ impl Command {
 
     /// True if every floating-point field is finite.
     pub fn is_finite(&self) -> bool {
-        self.header.is_finite() && all_finite(&self.u_rad) && self.internal_state_norm.is_finite()
+        self.header.is_finite()
+            && all_finite(&self.u_rad)
+            && all_finite(&self.demand_rad)
+            && self.internal_state_norm.is_finite()
     }
 }
 
@@ -483,11 +492,11 @@ pub const TICK_SIZE: usize = 224;
 /// Size of [`Measurement`], bytes.
 pub const MEASUREMENT_SIZE: usize = 56;
 /// Size of [`Truth`], bytes.
-pub const TRUTH_SIZE: usize = 264;
+pub const TRUTH_SIZE: usize = 272;
 /// Size of [`Estimate`], bytes.
 pub const ESTIMATE_SIZE: usize = 320;
 /// Size of [`Command`], bytes.
-pub const COMMAND_SIZE: usize = 80;
+pub const COMMAND_SIZE: usize = 112;
 /// Size of [`Control`], bytes.
 pub const CONTROL_SIZE: usize = 48;
 /// Size of [`SwapRequest`], bytes.

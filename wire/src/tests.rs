@@ -24,9 +24,9 @@ fn sizes_and_alignment_are_fixed() {
     assert_eq!(size_of::<Tick>(), TICK_SIZE);
     assert_eq!(TICK_SIZE, 224);
     assert_eq!(size_of::<Measurement>(), 56);
-    assert_eq!(size_of::<Truth>(), 264);
+    assert_eq!(size_of::<Truth>(), 272);
     assert_eq!(size_of::<Estimate>(), 320);
-    assert_eq!(size_of::<Command>(), 80);
+    assert_eq!(size_of::<Command>(), 112);
     assert_eq!(size_of::<Control>(), 48);
     assert_eq!(size_of::<SwapRequest>(), 32);
     assert_eq!(size_of::<SwapResponse>(), 144);

@@ -1,0 +1,133 @@
+//! The controller node's logic without IPC: pair the reference of Tick k with the measurement
+//! of tick k (true state, estimate or outputs, per the design), step the controller, and emit
+//! Command k.
+
+use crate::runtime::{DiscreteController, Measurement as Source};
+use nalgebra::DVector;
+use wire::{Command, Estimate, Measurement, N_INPUTS, SampleHeader, Tick, Truth};
+
+/// What the controller counted.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ControllerCounters {
+    /// Samples refused: wrong run token, non-finite, wrong size.
+    pub rejected: u64,
+    /// Ticks skipped (the controller saw tick k+2 before finishing k+1).
+    pub gaps: u64,
+    /// Commands sent.
+    pub commands: u64,
+}
+
+/// The controller node.
+#[derive(Debug, Clone)]
+pub struct ControllerNode {
+    id: u32,
+    run_token: u64,
+    controller: DiscreteController,
+    reference: Option<(u64, f64, [f64; 3])>,
+    measured: Option<(u64, DVector<f64>)>,
+    last_tick: Option<u64>,
+    counters: ControllerCounters,
+}
+
+impl ControllerNode {
+    /// A controller node with wire id `id` for the run with `run_token`.
+    pub fn new(controller: DiscreteController, id: u32, run_token: u64) -> Self {
+        Self {
+            id,
+            run_token,
+            controller,
+            reference: None,
+            measured: None,
+            last_tick: None,
+            counters: ControllerCounters::default(),
+        }
+    }
+
+    /// Counters so far.
+    pub fn counters(&self) -> ControllerCounters {
+        self.counters
+    }
+
+    /// The run token this node accepts.
+    pub fn run_token(&self) -> u64 {
+        self.run_token
+    }
+
+    /// What this controller measures.
+    pub fn source(&self) -> Source {
+        self.controller.form().measurement
+    }
+
+    fn accept(&mut self, token: u64, finite: bool) -> bool {
+        let ok = token == self.run_token && finite;
+        if !ok {
+            self.counters.rejected += 1;
+        }
+        ok
+    }
+
+    /// Tick k: the reference r_k.
+    pub fn on_tick(&mut self, tick: &Tick) {
+        if self.accept(tick.header.run_token, tick.is_finite()) {
+            self.reference = Some((
+                tick.header.tick,
+                tick.header.sim_time_s,
+                tick.reference_body_ftps,
+            ));
+        }
+    }
+
+    /// Truth k (used by full-state designs).
+    pub fn on_truth(&mut self, truth: &Truth) {
+        if self.source() == Source::TrueState
+            && self.accept(truth.header.run_token, truth.is_finite())
+        {
+            self.measured = Some((truth.header.tick, DVector::from_row_slice(truth.x())));
+        }
+    }
+
+    /// Estimate k (used by estimate-feedback designs).
+    pub fn on_estimate(&mut self, e: &Estimate) {
+        if self.source() == Source::Estimate && self.accept(e.header.run_token, e.is_finite()) {
+            self.measured = Some((e.header.tick, DVector::from_row_slice(e.x_hat())));
+        }
+    }
+
+    /// Measurement k (used by output-feedback designs).
+    pub fn on_measurement(&mut self, m: &Measurement) {
+        if self.source() == Source::Outputs && self.accept(m.header.run_token, m.is_finite()) {
+            self.measured = Some((m.header.tick, DVector::from_row_slice(&m.y_body_ftps)));
+        }
+    }
+
+    /// Command k once the reference and the measurement of the same tick k are in.
+    pub fn try_command(&mut self) -> Option<Command> {
+        let (k, t_s, r) = self.reference?;
+        let (km, m) = self.measured.as_ref()?;
+        if *km != k || self.last_tick.is_some_and(|last| k <= last) {
+            return None;
+        }
+        if 3 + m.len() != self.controller.form().n_e() {
+            self.counters.rejected += 1;
+            self.measured = None;
+            return None;
+        }
+        if self.last_tick.is_some_and(|last| k > last + 1) {
+            self.counters.gaps += 1;
+        }
+        let e = DVector::from_iterator(3 + m.len(), r.iter().copied().chain(m.iter().copied()));
+        let out = self.controller.step(&e);
+        self.last_tick = Some(k);
+        self.counters.commands += 1;
+        let mut u = [0.0; N_INPUTS];
+        let mut demand = [0.0; N_INPUTS];
+        for i in 0..N_INPUTS {
+            u[i] = out.u_rad.get(i).copied().unwrap_or(0.0);
+            demand[i] = out.unsaturated_rad.get(i).copied().unwrap_or(0.0);
+        }
+        let mut c = Command::new(SampleHeader::new(k, t_s, self.run_token), self.id, u);
+        c.demand_rad = demand;
+        c.internal_state_norm = self.controller.state_norm();
+        Some(c)
+    }
+}

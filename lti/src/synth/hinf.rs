@@ -1,0 +1,412 @@
+//! H∞ synthesis: the γ-suboptimal central controller (output feedback), the state-feedback
+//! (full-information) gain, and the γ-iteration by bisection for both.
+
+use super::common::{
+    d12_scaling, d21_scaling, is_psd, require_hurwitz, require_zero, riccati_error,
+    spectral_radius_product,
+};
+use super::plant::GeneralizedPlant;
+use crate::{Domain, LtiError, Result, StateSpace, care, dense, norms};
+use nalgebra::DMatrix;
+
+const HINFSYN: &str = "H∞ synthesis";
+
+/// The central H∞ controller at one γ and its ingredients (in the plant's own units).
+#[derive(Debug, Clone)]
+pub struct HinfSynthesis {
+    /// The central controller `K = (Â∞, −Z∞L∞, F∞, 0)` on `u = K y` (continuous).
+    pub controller: StateSpace,
+    /// The γ it was built for: the closed loop has ‖T_zw‖∞ < γ.
+    pub gamma: f64,
+    /// X∞ ⪰ 0 (of the normalized problem, see [`hinf_central`]).
+    pub x: DMatrix<f64>,
+    /// Y∞ ⪰ 0 (of the normalized problem).
+    pub y: DMatrix<f64>,
+    /// State-feedback gain F∞ (n_u×n).
+    pub f: DMatrix<f64>,
+    /// ρ(X∞Y∞), below γ².
+    pub spectral_radius_xy: f64,
+}
+
+/// The H∞ state-feedback gain at one γ.
+#[derive(Debug, Clone)]
+pub struct HinfStateFeedback {
+    /// Gain F∞ (n_u×n) of `u = F∞ x`.
+    pub f: DMatrix<f64>,
+    /// X∞ ⪰ 0 (of the normalized problem).
+    pub x: DMatrix<f64>,
+    /// The γ it was built for.
+    pub gamma: f64,
+}
+
+/// Settings of the γ-iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GammaOptions {
+    /// Stop when `γ_hi − γ_lo ≤ rel_tol · γ_hi` (default 1e-3).
+    pub rel_tol: f64,
+    /// The controller returned is built at `margin · γ_hi` (default 1.01: 1 % above the
+    /// optimum keeps `I − γ⁻²Y∞X∞` and the controller's fast poles well conditioned).
+    pub margin: f64,
+    /// A known infeasible γ (default 0: none).
+    pub gamma_lower: f64,
+    /// A known feasible γ (default: 1.001 × the H∞ norm of the H2-optimal closed loop).
+    pub gamma_upper: Option<f64>,
+    /// Iteration cap of the bisection (default 100).
+    pub max_iterations: usize,
+}
+
+impl Default for GammaOptions {
+    fn default() -> Self {
+        Self {
+            rel_tol: 1e-3,
+            margin: 1.01,
+            gamma_lower: 0.0,
+            gamma_upper: None,
+            max_iterations: 100,
+        }
+    }
+}
+
+/// Result of a γ-iteration: the bracket of γ_opt and the design built above it.
+#[derive(Debug, Clone)]
+pub struct GammaIteration<T> {
+    /// Smallest γ found feasible (γ_opt ≤ this, within `rel_tol`).
+    pub gamma_opt: f64,
+    /// Largest γ found infeasible (or the given lower bound).
+    pub gamma_lower: f64,
+    /// Feasibility tests made (including the bracket's).
+    pub iterations: usize,
+    /// The design at `margin · gamma_opt`.
+    pub design: T,
+}
+
+/// The normalized problem: `ũ = R1^{1/2}u`, `ỹ = R2^{-1/2}y` so that D̃12ᵀD̃12 = I and
+/// D̃21D̃21ᵀ = I; returns it with `R1^{-1/2}` and `R2^{-1/2}`.
+fn normalize(
+    p: &GeneralizedPlant,
+    need_d21: bool,
+) -> Result<(GeneralizedPlant, DMatrix<f64>, DMatrix<f64>)> {
+    p.dims()?;
+    require_zero(HINFSYN, "D11", &p.d11)?;
+    let (_, r1_isqrt) = d12_scaling(HINFSYN, &p.d12)?;
+    let r2_isqrt = if need_d21 {
+        require_zero(HINFSYN, "D22", &p.d22)?;
+        d21_scaling(HINFSYN, &p.d21)?.1
+    } else {
+        DMatrix::identity(p.c2.nrows(), p.c2.nrows())
+    };
+    Ok((p.scaled(&r1_isqrt, &r2_isqrt), r1_isqrt, r2_isqrt))
+}
+
+/// X∞ of the normalized problem: `AxᵀX + XAx − X(B2B2ᵀ − γ⁻²B1B1ᵀ)X + C1ᵀ(I − D12D12ᵀ)C1 = 0`,
+/// `Ax = A − B2D12ᵀC1`; checks X ⪰ 0 and returns `(X, F̃ = −(B2ᵀX + D12ᵀC1))`.
+fn x_riccati(pn: &GeneralizedPlant, gamma: f64) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let g2 = gamma.powi(-2);
+    let d12t_c1 = pn.d12.transpose() * &pn.c1;
+    let ax = &pn.a - &pn.b2 * &d12t_c1;
+    let gx = dense::symmetrize(&(&pn.b2 * pn.b2.transpose() - &pn.b1 * pn.b1.transpose() * g2));
+    let qx = dense::symmetrize(&(pn.c1.transpose() * &pn.c1 - d12t_c1.transpose() * &d12t_c1));
+    let x = care::care_indefinite(&ax, &gx, &qx)
+        .map_err(riccati_error(HINFSYN, "X∞", Some(gamma)))?
+        .x;
+    let (psd, lmin) = is_psd(&x);
+    if !psd {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "X∞ is not positive semidefinite at γ = {gamma:.6e} (λ_min = {lmin:e})"
+            ),
+        });
+    }
+    let f = -(pn.b2.transpose() * &x + d12t_c1);
+    Ok((x, f))
+}
+
+/// The γ-suboptimal central H∞ controller (Glover & Doyle, "State-space formulae for all
+/// stabilizing controllers that satisfy an H∞-norm bound", Systems & Control Letters 11 (1988);
+/// Doyle, Glover, Khargonekar & Francis, IEEE TAC 34 (1989); Zhou, Doyle & Glover, *Robust and
+/// Optimal Control*, 1996, ch. 16 (simple case) and ch. 17 (general D12, D21 with D11 = 0)).
+///
+/// * Plant: D11 = 0 and D22 = 0 (checked), D12 full column rank, D21 full row rank (checked).
+///   The problem is first normalized by `u = R1^{-1/2}ũ`, `ỹ = R2^{-1/2}y` (R1 = D12ᵀD12,
+///   R2 = D21D21ᵀ); the returned controller is in the original units, `K = R1^{-1/2}K̃R2^{-1/2}`.
+/// * Equations (normalized): with `Ax = A − B2D12ᵀC1`, `Ay = A − B1D21ᵀC2`,
+///   `AxᵀX + XAx − X(B2B2ᵀ − γ⁻²B1B1ᵀ)X + C1ᵀ(I − D12D12ᵀ)C1 = 0`,
+///   `AyY + YAyᵀ − Y(C2ᵀC2 − γ⁻²C1ᵀC1)Y + B1(I − D21ᵀD21)B1ᵀ = 0`, both stabilizing, and
+///   the conditions X ⪰ 0, Y ⪰ 0, ρ(XY) < γ². Then `F = −(B2ᵀX + D12ᵀC1)`,
+///   `L = −(YC2ᵀ + B1D21ᵀ)`, `Z = (I − γ⁻²YX)⁻¹`,
+///   `Â = A + γ⁻²B1B1ᵀX + B2F + ZL(C2 + γ⁻²D21B1ᵀX)`, `K = [Â, −ZL; F, 0]`; the closed loop
+///   is stable with ‖T_zw‖∞ < γ.
+/// * Algorithm: X and Y by [`care::care_indefinite`] (Hamiltonian sign function).
+///
+/// # Errors
+/// [`LtiError::NoSolution`] naming what failed: "D11 ≠ 0", "D22 ≠ 0", "D12 does not have full
+/// column rank", "D21 does not have full row rank", "X∞ Riccati equation at γ: …" (no
+/// stabilizing solution), "X∞ is not positive semidefinite", the same for Y∞,
+/// "ρ(X∞Y∞) ≥ γ²", or an unstable closed loop; shape errors.
+///
+/// ```
+/// use lti::synth::{GeneralizedPlant, hinf_central, closed_loop};
+/// use nalgebra::DMatrix;
+/// let m = |r, c, v: &[f64]| DMatrix::from_row_slice(r, c, v);
+/// let p = GeneralizedPlant {
+///     a: m(1, 1, &[1.0]), b1: m(1, 2, &[1.0, 0.0]), b2: m(1, 1, &[1.0]),
+///     c1: m(2, 1, &[1.0, 0.0]), c2: m(1, 1, &[1.0]),
+///     d11: DMatrix::zeros(2, 2), d12: m(2, 1, &[0.0, 1.0]),
+///     d21: m(1, 2, &[0.0, 1.0]), d22: DMatrix::zeros(1, 1),
+/// };
+/// let k = hinf_central(&p, 10.0)?;
+/// let n = lti::norms::hinf_norm(&closed_loop(&p, &k.controller)?)?.value;
+/// assert!(n < 10.0);
+/// assert!(hinf_central(&p, 1.0).is_err()); // below the optimum
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn hinf_central(p: &GeneralizedPlant, gamma: f64) -> Result<HinfSynthesis> {
+    check_gamma(gamma)?;
+    let (pn, r1_isqrt, r2_isqrt) = normalize(p, true)?;
+    let d = pn.dims()?;
+    let g2 = gamma.powi(-2);
+    let (x, f) = x_riccati(&pn, gamma)?;
+    let b1_d21t = &pn.b1 * pn.d21.transpose();
+    let ay = &pn.a - &b1_d21t * &pn.c2;
+    let gy = dense::symmetrize(&(pn.c2.transpose() * &pn.c2 - pn.c1.transpose() * &pn.c1 * g2));
+    let qy = dense::symmetrize(&(&pn.b1 * pn.b1.transpose() - &b1_d21t * b1_d21t.transpose()));
+    let y = care::care_indefinite(&ay.transpose(), &gy, &qy)
+        .map_err(riccati_error(HINFSYN, "Y∞", Some(gamma)))?
+        .x;
+    let (psd, lmin) = is_psd(&y);
+    if !psd {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "Y∞ is not positive semidefinite at γ = {gamma:.6e} (λ_min = {lmin:e})"
+            ),
+        });
+    }
+    let rho = spectral_radius_product(&x, &y)?;
+    if rho.is_nan() || rho >= gamma * gamma {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "coupling condition failed: ρ(X∞Y∞) = {rho:.6e} ≥ γ² = {:.6e}",
+                gamma * gamma
+            ),
+        });
+    }
+    let l = -(&y * pn.c2.transpose() + b1_d21t);
+    let eye = DMatrix::<f64>::identity(d.n, d.n);
+    let z = dense::solve("I − γ⁻²Y∞X∞", &(&eye - &y * &x * g2), &eye)?;
+    let zl = &z * &l;
+    let b1b1t_x = &pn.b1 * pn.b1.transpose() * &x;
+    let c2_hat = &pn.c2 + &pn.d21 * pn.b1.transpose() * &x * g2;
+    let ak = &pn.a + &b1b1t_x * g2 + &pn.b2 * &f + &zl * c2_hat;
+    let f_orig = &r1_isqrt * &f;
+    let controller = StateSpace::new(
+        ak,
+        -zl * &r2_isqrt,
+        f_orig.clone(),
+        DMatrix::zeros(d.nu, d.ny),
+        Domain::Continuous,
+    )?;
+    let cl = super::closed_loop(p, &controller)?;
+    require_hurwitz(
+        HINFSYN,
+        "the closed loop with the central controller",
+        cl.a(),
+    )?;
+    Ok(HinfSynthesis {
+        controller,
+        gamma,
+        x,
+        y,
+        f: f_orig,
+        spectral_radius_xy: rho,
+    })
+}
+
+/// The H∞ state-feedback (full-information) gain `u = F∞x` at γ: the X∞ equation of
+/// [`hinf_central`] only, `F∞ = −R1^{-1/2}(B̃2ᵀX∞ + D̃12ᵀC1)`; `‖T_zw‖∞ < γ` iff X∞ exists,
+/// is stabilizing and X∞ ⪰ 0 (Zhou, Doyle & Glover 1996, §16.4, full information). Uses A, B1,
+/// B2, C1, D11 = 0 (checked), D12 (full column rank, checked).
+///
+/// # Errors
+/// As [`hinf_central`] for the D11, D12 and X∞ conditions.
+///
+/// ```
+/// use lti::synth::{GeneralizedPlant, hinf_state_feedback};
+/// use nalgebra::DMatrix;
+/// let m = |r, c, v: &[f64]| DMatrix::from_row_slice(r, c, v);
+/// // ẋ = −x + w + u, z = [x; u]: γ_opt = 1/√2, attained by u = −x.
+/// let p = GeneralizedPlant { a: m(1, 1, &[-1.0]), b1: m(1, 1, &[1.0]), b2: m(1, 1, &[1.0]),
+///     c1: m(2, 1, &[1.0, 0.0]), c2: m(1, 1, &[1.0]), d11: DMatrix::zeros(2, 1),
+///     d12: m(2, 1, &[0.0, 1.0]), d21: m(1, 1, &[0.0]), d22: m(1, 1, &[0.0]) };
+/// assert!(hinf_state_feedback(&p, 0.72).is_ok() && hinf_state_feedback(&p, 0.70).is_err());
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn hinf_state_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<HinfStateFeedback> {
+    check_gamma(gamma)?;
+    let (pn, r1_isqrt, _) = normalize(p, false)?;
+    let (x, f) = x_riccati(&pn, gamma)?;
+    let f = &r1_isqrt * f;
+    let cl = super::closed_loop_state_feedback(p, &f)?;
+    require_hurwitz(HINFSYN, "A + B2F∞", cl.a())?;
+    Ok(HinfStateFeedback { f, x, gamma })
+}
+
+/// H∞-optimal output feedback by γ-iteration: bisection on [`hinf_central`]'s feasibility
+/// (geometric mean of the bracket once the lower end is positive, halving before), from the
+/// bracket `[options.gamma_lower, γ_up]`, `γ_up` = `options.gamma_upper` or 1.001 × the H∞ norm
+/// of the H2-optimal closed loop (an achieved norm, hence feasible; doubled until feasible if
+/// numerics disagree), until `γ_hi − γ_lo ≤ rel_tol·γ_hi`. The controller is built at
+/// `margin · γ_hi`. (Doyle et al. 1989, §V; the same scheme as MATLAB `hinfsyn`.)
+///
+/// # Errors
+/// The rank / zero conditions of [`hinf_central`] (checked first, so an ill-posed problem is
+/// named, not bisected), the H2 design's errors when no upper bound is given, and
+/// [`LtiError::NoSolution`] "no feasible γ found" if even the doubled upper bound fails.
+///
+/// ```
+/// use lti::synth::{GeneralizedPlant, hinfsyn, GammaOptions};
+/// use nalgebra::DMatrix;
+/// let m = |r, c, v: &[f64]| DMatrix::from_row_slice(r, c, v);
+/// let p = GeneralizedPlant {
+///     a: m(1, 1, &[1.0]), b1: m(1, 2, &[1.0, 0.0]), b2: m(1, 1, &[1.0]),
+///     c1: m(2, 1, &[1.0, 0.0]), c2: m(1, 1, &[1.0]),
+///     d11: DMatrix::zeros(2, 2), d12: m(2, 1, &[0.0, 1.0]),
+///     d21: m(1, 2, &[0.0, 1.0]), d22: DMatrix::zeros(1, 1),
+/// };
+/// let it = hinfsyn(&p, &GammaOptions::default())?;
+/// assert!(it.gamma_lower < it.gamma_opt && it.gamma_opt - it.gamma_lower <= 1e-3 * it.gamma_opt);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn hinfsyn(
+    p: &GeneralizedPlant,
+    options: &GammaOptions,
+) -> Result<GammaIteration<HinfSynthesis>> {
+    normalize(p, true)?;
+    let upper = match options.gamma_upper {
+        Some(g) => g,
+        None => {
+            let h2 = super::h2syn(p)?;
+            1.001 * norms::hinf_norm(&super::closed_loop(p, &h2.controller)?)?.value
+        }
+    };
+    let (lo, hi, iterations) = bisect(options, upper, |g| hinf_central(p, g).map(|_| ()))?;
+    let design = hinf_central(p, options.margin * hi)?;
+    Ok(GammaIteration {
+        gamma_opt: hi,
+        gamma_lower: lo,
+        iterations,
+        design,
+    })
+}
+
+/// H∞-optimal state feedback by the same γ-iteration on [`hinf_state_feedback`]; the default
+/// upper bound is 1.001 × the H∞ norm of the H2 (LQR) state-feedback closed loop.
+///
+/// # Errors
+/// As [`hinf_state_feedback`] and [`hinfsyn`].
+///
+/// ```
+/// use lti::synth::{GeneralizedPlant, hinf_state_feedback_opt, GammaOptions};
+/// use nalgebra::DMatrix;
+/// let m = |r, c, v: &[f64]| DMatrix::from_row_slice(r, c, v);
+/// let p = GeneralizedPlant { a: m(1, 1, &[-1.0]), b1: m(1, 1, &[1.0]), b2: m(1, 1, &[1.0]),
+///     c1: m(2, 1, &[1.0, 0.0]), c2: m(1, 1, &[1.0]), d11: DMatrix::zeros(2, 1),
+///     d12: m(2, 1, &[0.0, 1.0]), d21: m(1, 1, &[0.0]), d22: m(1, 1, &[0.0]) };
+/// let it = hinf_state_feedback_opt(&p, &GammaOptions::default())?;
+/// assert!((it.gamma_opt - 0.5f64.sqrt()).abs() < 1e-3);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn hinf_state_feedback_opt(
+    p: &GeneralizedPlant,
+    options: &GammaOptions,
+) -> Result<GammaIteration<HinfStateFeedback>> {
+    normalize(p, false)?;
+    let upper = match options.gamma_upper {
+        Some(g) => g,
+        None => {
+            let h2 = super::h2_state_feedback(p)?;
+            1.001 * norms::hinf_norm(&super::closed_loop_state_feedback(p, &h2.f)?)?.value
+        }
+    };
+    let (lo, hi, iterations) = bisect(options, upper, |g| hinf_state_feedback(p, g).map(|_| ()))?;
+    let design = hinf_state_feedback(p, options.margin * hi)?;
+    Ok(GammaIteration {
+        gamma_opt: hi,
+        gamma_lower: lo,
+        iterations,
+        design,
+    })
+}
+
+fn check_gamma(gamma: f64) -> Result<()> {
+    if gamma.is_finite() && gamma > 0.0 {
+        Ok(())
+    } else {
+        Err(LtiError::Argument {
+            name: "γ",
+            value: gamma,
+            reason: "must be positive and finite",
+        })
+    }
+}
+
+/// Bisection of a monotone feasibility test; returns `(γ_lo, γ_hi, tests)`.
+fn bisect(
+    options: &GammaOptions,
+    upper: f64,
+    feasible: impl Fn(f64) -> Result<()>,
+) -> Result<(f64, f64, usize)> {
+    if !(options.rel_tol > 0.0 && options.rel_tol < 1.0) {
+        return Err(LtiError::Argument {
+            name: "rel_tol",
+            value: options.rel_tol,
+            reason: "must be in (0, 1)",
+        });
+    }
+    check_gamma(upper)?;
+    let mut tests = 0;
+    let mut hi = upper;
+    let mut last_err = None;
+    let mut found = false;
+    for _ in 0..20 {
+        tests += 1;
+        match feasible(hi) {
+            Ok(()) => {
+                found = true;
+                break;
+            }
+            Err(e) => {
+                last_err = Some(e);
+                hi *= 2.0;
+            }
+        }
+    }
+    if !found {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "no feasible γ found up to {hi:.3e} (last failure: {})",
+                last_err.map(|e| e.to_string()).unwrap_or_default()
+            ),
+        });
+    }
+    let mut lo = options.gamma_lower.max(0.0);
+    while hi - lo > options.rel_tol * hi {
+        if tests >= options.max_iterations {
+            return Err(LtiError::NoConvergence {
+                algorithm: "H∞ γ-iteration (bisection)",
+                iterations: options.max_iterations,
+            });
+        }
+        let mid = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
+        tests += 1;
+        if feasible(mid).is_ok() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok((lo, hi, tests))
+}

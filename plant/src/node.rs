@@ -1,0 +1,195 @@
+//! The plant node's logic, one tick at a time and without IPC: accept Tick k, answer with
+//! Measurement k and Truth k, apply the active controller's Command k, hold on a miss, and
+//! reject what must not be applied.
+
+use crate::model::N_INPUTS;
+use crate::sim::PlantSim;
+use wire::{Command, Measurement, SampleHeader, Tick, Truth};
+
+/// Largest |command| accepted at all, rad: anything beyond is a broken sender, not a command to
+/// saturate (the plant saturates at ±30°).
+pub const MAX_SANE_COMMAND_RAD: f64 = 10.0;
+
+/// What the plant counted.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PlantCounters {
+    /// Samples refused: wrong run token, non-finite, out of range.
+    pub rejected: u64,
+    /// Ticks on which the last command was held.
+    pub held: u64,
+    /// Commands for a tick other than the pending one (late or early).
+    pub stale: u64,
+    /// Ticks that did not follow the previous one (a gap in the tick sequence).
+    pub gaps: u64,
+}
+
+/// What happened to a command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CommandOutcome {
+    /// Applied for this tick.
+    Applied(u64),
+    /// From a controller that is not active at this tick (shadow): not applied, not an error.
+    Shadow,
+    /// For another tick.
+    Stale,
+    /// Refused (token, non-finite, range).
+    Rejected,
+}
+
+#[derive(Debug, Clone)]
+struct Pending {
+    tick: u64,
+    active_id: u32,
+    noise: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct LastApplied {
+    tick: u64,
+    u_rad: [f64; N_INPUTS],
+    held: bool,
+    saturated_mask: u32,
+    mono_ns: u64,
+}
+
+/// The plant node.
+#[derive(Debug, Clone)]
+pub struct PlantNode {
+    sim: PlantSim,
+    run_token: u64,
+    pending: Option<Pending>,
+    last: Option<LastApplied>,
+    next_tick: u64,
+    counters: PlantCounters,
+}
+
+impl PlantNode {
+    /// A plant node for the run with `run_token`.
+    pub fn new(sim: PlantSim, run_token: u64) -> Self {
+        Self {
+            sim,
+            run_token,
+            pending: None,
+            last: None,
+            next_tick: 0,
+            counters: PlantCounters::default(),
+        }
+    }
+
+    /// The run token this node accepts.
+    pub fn run_token(&self) -> u64 {
+        self.run_token
+    }
+
+    /// Counters so far.
+    pub fn counters(&self) -> PlantCounters {
+        self.counters
+    }
+
+    /// The simulation (for tests).
+    pub fn sim(&self) -> &PlantSim {
+        &self.sim
+    }
+
+    /// The tick whose command is awaited, if any.
+    pub fn pending_tick(&self) -> Option<u64> {
+        self.pending.as_ref().map(|p| p.tick)
+    }
+
+    /// Tick k arrived. A tick k−1 still unapplied is finished first by holding its command
+    /// (a deadline miss). Returns Measurement k and Truth k (which reports what was applied at
+    /// k−1), or `None` for a refused tick.
+    pub fn on_tick(&mut self, tick: &Tick, now_ns: u64) -> Option<(Measurement, Truth)> {
+        if tick.header.run_token != self.run_token || !tick.is_finite() {
+            self.counters.rejected += 1;
+            return None;
+        }
+        let k = tick.header.tick;
+        if k < self.next_tick {
+            self.counters.stale += 1;
+            return None;
+        }
+        if k > self.next_tick {
+            self.counters.gaps += 1;
+        }
+        self.hold_pending(now_ns);
+        let header = SampleHeader::new(k, tick.header.sim_time_s, self.run_token);
+        let measurement = Measurement::new(header, self.sim.measure(&tick.measurement_noise_ftps));
+        let truth = self.truth(header);
+        self.pending = Some(Pending {
+            tick: k,
+            active_id: tick.active_controller_id,
+            noise: tick.process_noise().to_vec(),
+        });
+        self.next_tick = k + 1;
+        Some((measurement, truth))
+    }
+
+    /// A command arrived.
+    pub fn on_command(&mut self, command: &Command, now_ns: u64) -> CommandOutcome {
+        let sane = command
+            .u_rad
+            .iter()
+            .all(|u| u.abs() <= MAX_SANE_COMMAND_RAD);
+        if command.header.run_token != self.run_token || !command.is_finite() || !sane {
+            self.counters.rejected += 1;
+            return CommandOutcome::Rejected;
+        }
+        let Some(pending) = &self.pending else {
+            self.counters.stale += 1;
+            return CommandOutcome::Stale;
+        };
+        if command.controller_id != pending.active_id {
+            return CommandOutcome::Shadow;
+        }
+        if command.header.tick != pending.tick {
+            self.counters.stale += 1;
+            return CommandOutcome::Stale;
+        }
+        let k = pending.tick;
+        self.apply(Some(command.u_rad), now_ns);
+        CommandOutcome::Applied(k)
+    }
+
+    /// Ends the run: a pending tick is finished by holding. Returns the Truth of the state after
+    /// the last tick (tick index one past it), so the recording has what was applied last.
+    pub fn finish(&mut self, sim_time_s: f64, now_ns: u64) -> Truth {
+        self.hold_pending(now_ns);
+        let header = SampleHeader::new(self.next_tick, sim_time_s, self.run_token);
+        self.truth(header)
+    }
+
+    /// Truth of the current state, with what was applied last.
+    fn truth(&self, header: SampleHeader) -> Truth {
+        let mut truth = Truth::new(header, self.sim.state().as_slice());
+        truth.position_world_ft = self.sim.position_world_ft();
+        truth.attitude_rad = self.sim.attitude_rad();
+        if let Some(last) = self.last {
+            truth.applied_u_rad = last.u_rad;
+            truth.applied_from_tick = last.tick;
+            truth.applied_mono_ns = last.mono_ns;
+            truth.held = u32::from(last.held);
+            truth.saturated_mask = last.saturated_mask;
+        }
+        truth
+    }
+
+    fn hold_pending(&mut self, now_ns: u64) {
+        if self.pending.is_some() {
+            self.counters.held += 1;
+            self.apply(None, now_ns);
+        }
+    }
+
+    fn apply(&mut self, command: Option<[f64; N_INPUTS]>, now_ns: u64) {
+        let Some(p) = self.pending.take() else { return };
+        let applied = self.sim.apply(command, &p.noise);
+        self.last = Some(LastApplied {
+            tick: p.tick,
+            u_rad: applied.u_rad,
+            held: applied.held,
+            saturated_mask: applied.saturated_mask,
+            mono_ns: now_ns,
+        });
+    }
+}

@@ -1,0 +1,84 @@
+//! The plant process: [`PlantNode`] on iceoryx2. Waits for Tick and Command samples, publishes
+//! Measurement and Truth, and tells the supervisor when a tick's command is applied.
+
+use crate::node::{CommandOutcome, PlantCounters, PlantNode};
+use core::time::Duration;
+use iceoryx2::prelude::EventId;
+use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
+use wire::{
+    APPLIED_EVENT, Command, Endpoint, ExitReason, Measurement, Role, RunConfig, Tick, Topic, Truth,
+    WireError,
+};
+
+/// How long one wait may block before the loop checks for signals and a vanished parent.
+pub const POLL_TIMEOUT: Duration = Duration::from_millis(50);
+
+/// Commands queued per subscriber: several controllers publish on the command service.
+pub const COMMAND_BUFFER: usize = 32;
+
+/// Runs the plant node until the stop order, a signal, or the parent's death.
+///
+/// # Errors
+/// [`WireError`] if a port cannot be opened or used.
+pub fn run(
+    mut logic: PlantNode,
+    run: &RunConfig,
+    spin: Duration,
+) -> Result<(ExitReason, PlantCounters), WireError> {
+    let ep = Endpoint::open(run, Role::Plant, "plant", spin)?;
+    let ticks = ep.subscriber::<Tick>(NODE_SUBSCRIBER_BUFFER)?;
+    let commands = ep.subscriber::<Command>(COMMAND_BUFFER)?;
+    let measurements = ep.publisher::<Measurement>()?;
+    let truths = ep.publisher::<Truth>()?;
+    let wake_estimator = ep.wake_notifier(Role::Estimator)?;
+    let wake_controller = ep.wake_notifier(Role::Controller)?;
+    let wake_supervisor = ep.wake_notifier(Role::Supervisor)?;
+    ep.announce_ready()?;
+    loop {
+        let mut stop: Option<Tick> = None;
+        ep.wait(POLL_TIMEOUT, || -> Result<bool, WireError> {
+            let mut progress = false;
+            // Commands are drained before each tick is handled: one that arrived before the
+            // next tick is applied, not counted as a deadline miss.
+            let drain_commands = |logic: &mut PlantNode| -> Result<bool, WireError> {
+                let mut applied = false;
+                while let Some(c) = receive_next(&commands)? {
+                    if let CommandOutcome::Applied(_) = logic.on_command(&c, wire::mono_now_ns()) {
+                        ep.notify_supervisor(EventId::new(APPLIED_EVENT))?;
+                        applied = true;
+                    }
+                }
+                Ok(applied)
+            };
+            progress |= drain_commands(&mut logic)?;
+            while let Some(t) = receive_next(&ticks)? {
+                progress |= drain_commands(&mut logic)?;
+                // The stop order is honored only with the run's token (a foreign STOP is ignored).
+                if t.is_stop() && t.header.run_token == logic.run_token() {
+                    stop = Some(t);
+                    return Ok(true);
+                }
+                if let Some((m, truth)) = logic.on_tick(&t, wire::mono_now_ns()) {
+                    send(&measurements, m)?;
+                    send(&truths, truth)?;
+                    notify(&wake_estimator, Topic::Measurement)?;
+                    notify(&wake_controller, Topic::Measurement)?;
+                    notify(&wake_supervisor, Topic::Truth)?;
+                    progress = true;
+                }
+            }
+            Ok(progress)
+        })?;
+        if let Some(t) = stop {
+            send(
+                &truths,
+                logic.finish(t.header.sim_time_s, wire::mono_now_ns()),
+            )?;
+            notify(&wake_supervisor, Topic::Truth)?;
+            return Ok((ExitReason::Stopped, logic.counters()));
+        }
+        if let Some(reason) = ep.exit_reason() {
+            return Ok((reason, logic.counters()));
+        }
+    }
+}

@@ -1,0 +1,317 @@
+//! `helirig run` and `helirig node`: from parsed arguments to a flown, recorded, summarized run,
+//! and the entry point of each node process.
+
+use crate::recording;
+use crate::rig::{self, RigError, RigOptions, RigOutcome};
+use crate::setup::{RunConfig, Setup, SetupError};
+use crate::summary::{Metrics, Percentiles, RunSummary, rejected_total};
+use controller::Kind;
+use std::path::PathBuf;
+use std::time::Duration;
+use wire::{ExitReason, RunId};
+
+/// What `helirig run` was asked.
+#[derive(Debug, Clone)]
+pub struct RunRequest {
+    /// The effective configuration (scenario + flags).
+    pub config: RunConfig,
+    /// Lockstep instead of real time.
+    pub lockstep: bool,
+    /// Write the summary JSON here.
+    pub summary_json: Option<PathBuf>,
+    /// Write the raw recording here.
+    pub record: Option<PathBuf>,
+    /// Live progress line.
+    pub progress: bool,
+    /// The helirig binary.
+    pub exe: PathBuf,
+}
+
+/// Why a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum LaunchError {
+    /// Building the designs.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// Flying.
+    #[error(transparent)]
+    Rig(#[from] RigError),
+    /// Recording.
+    #[error(transparent)]
+    Recording(#[from] recording::RecordingError),
+    /// Writing the summary.
+    #[error("{path}: cannot write the summary")]
+    Summary {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+impl LaunchError {
+    /// Whether the user's input (a file or flag) is at fault.
+    pub fn is_user_error(&self) -> bool {
+        matches!(self, LaunchError::Setup(e) if e.is_user_error())
+    }
+}
+
+/// The outcome shown to the user.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// The summary.
+    pub summary: RunSummary,
+    /// The rig's outcome.
+    pub outcome: RigOutcome,
+}
+
+/// Flies a run and writes its outputs.
+///
+/// # Errors
+/// [`LaunchError`].
+pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
+    let setup = Setup::new(&req.config)?;
+    // Fail before launching anything if the controller cannot be designed.
+    setup.design(req.config.controller.kind)?;
+    let run = wire::RunConfig::new(RunId::generate());
+    eprintln!(
+        "helirig run {}: scenario {}, model {} ({}), controller {}, {} ticks, {}",
+        run.run_id,
+        req.config.scenario,
+        setup.model.name,
+        setup.model_shown,
+        req.config.controller.kind,
+        req.config.ticks(),
+        if req.lockstep {
+            "lockstep"
+        } else {
+            "real time"
+        }
+    );
+    let opts = RigOptions {
+        exe: req.exe.clone(),
+        run: run.clone(),
+        run_token: token(),
+        lockstep: req.lockstep,
+        progress: req.progress,
+    };
+    let mut writer = match &req.record {
+        Some(p) => Some(recording::Writer::create(
+            p,
+            &recording::Header::new(run.run_id.as_str(), &setup.model.source, &req.config),
+        )?),
+        None => None,
+    };
+    let mut write_error = None;
+    let outcome = rig::fly(&setup, &opts, &mut |r| {
+        if let Some(Err(e)) = writer.as_mut().map(|w| w.push(r)) {
+            write_error.get_or_insert(e);
+        }
+    })?;
+    if let Some(e) = write_error {
+        return Err(e.into());
+    }
+    if let Some(w) = writer {
+        w.finish()?;
+    }
+    let summary = summarize(&req.config, req.lockstep, run.run_id.as_str(), &outcome);
+    if let Some(path) = &req.summary_json {
+        let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
+        std::fs::write(path, text + "\n").map_err(|source| LaunchError::Summary {
+            path: path.clone(),
+            source,
+        })?;
+    }
+    Ok(RunReport { summary, outcome })
+}
+
+fn token() -> u64 {
+    // Unique enough per run: time and pid; a foreign process cannot guess it from the prefix.
+    let t = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64);
+    t ^ (u64::from(std::process::id()) << 32) ^ 0x9e37_79b9_7f4a_7c15
+}
+
+/// The summary of a flown run.
+pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcome) -> RunSummary {
+    let m = Metrics::of(&o.records);
+    let latency: Vec<f64> = o
+        .records
+        .iter()
+        .map(|r| r.loop_latency_us)
+        .filter(|v| *v > 0.0)
+        .collect();
+    let jitter: Vec<f64> = o.records.iter().map(|r| r.tick_jitter_us).collect();
+    let ticks = o.records.len() as u64;
+    RunSummary {
+        ticks,
+        held_ticks: m.held_ticks,
+        deadline_misses: m.held_ticks,
+        rejected_samples: rejected_total(&o.node_exits),
+        swaps: Vec::new(),
+        restarts: 0,
+        controller: config.controller.kind.name().to_owned(),
+        seed: config.seed,
+        rms_error: m.rms_error,
+        max_abs_input_rad: m.max_abs_input_rad,
+        max_abs_demand_rad: m.max_abs_demand_rad,
+        saturated_fraction: m.saturated_fraction,
+        loop_latency_us: Percentiles::of(&latency),
+        tick_jitter_us: if lockstep {
+            Percentiles::default()
+        } else {
+            Percentiles::of(&jitter)
+        },
+        wall_time_s: o.wall_time_s,
+        ticks_per_s: if o.wall_time_s > 0.0 {
+            ticks as f64 / o.wall_time_s
+        } else {
+            0.0
+        },
+        final_position_ft: m.final_position_ft,
+        mode: if lockstep { "lockstep" } else { "real_time" }.to_owned(),
+        run_id: run_id.to_owned(),
+        scenario: config.scenario.clone(),
+        incomplete_records: o.incomplete,
+        interrupted: o.interrupted,
+        fatal: o.fatal.clone(),
+    }
+}
+
+/// The end-of-run table.
+pub fn table(s: &RunSummary) -> String {
+    let deg = |r: f64| r.to_degrees();
+    format!(
+        "run {} ({}, {}): {} ticks in {:.2} s wall ({:.0} ticks/s)\n\
+         controller {}, seed {}\n\
+         rms tracking error   u {:.3}  v {:.3}  w {:.3} ft/s\n\
+         max |input|          lat {:.2}  lon {:.2}  ped {:.2}  col {:.2} deg (limit 30)\n\
+         max |demand|         lat {:.2}  lon {:.2}  ped {:.2}  col {:.2} deg\n\
+         saturated            {:.1} % of ticks\n\
+         held / misses        {} / {}   rejected samples {}   incomplete records {}\n\
+         loop latency         p50 {:.1}  p99 {:.1}  max {:.1} us\n\
+         tick jitter          p50 {:.1}  p99 {:.1}  max {:.1} us\n\
+         final position       [{:.1}, {:.1}, {:.1}] ft (north, east, down)",
+        s.run_id,
+        s.scenario,
+        s.mode,
+        s.ticks,
+        s.wall_time_s,
+        s.ticks_per_s,
+        s.controller,
+        s.seed,
+        s.rms_error.u,
+        s.rms_error.v,
+        s.rms_error.w,
+        deg(s.max_abs_input_rad.lat),
+        deg(s.max_abs_input_rad.lon),
+        deg(s.max_abs_input_rad.ped),
+        deg(s.max_abs_input_rad.col),
+        deg(s.max_abs_demand_rad.lat),
+        deg(s.max_abs_demand_rad.lon),
+        deg(s.max_abs_demand_rad.ped),
+        deg(s.max_abs_demand_rad.col),
+        100.0 * s.saturated_fraction,
+        s.held_ticks,
+        s.deadline_misses,
+        s.rejected_samples,
+        s.incomplete_records,
+        s.loop_latency_us.p50,
+        s.loop_latency_us.p99,
+        s.loop_latency_us.max,
+        s.tick_jitter_us.p50,
+        s.tick_jitter_us.p99,
+        s.tick_jitter_us.max,
+        s.final_position_ft[0],
+        s.final_position_ft[1],
+        s.final_position_ft[2],
+    )
+}
+
+/// Which node a `helirig node` process is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NodeRole {
+    /// The plant.
+    Plant,
+    /// The Kalman estimator.
+    Estimator,
+    /// A controller of `kind` with wire id `id`.
+    Controller {
+        /// Design.
+        kind: Kind,
+        /// Wire id.
+        id: u32,
+    },
+}
+
+/// Why a node process failed.
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    /// The configuration argument.
+    #[error("node configuration: {0}")]
+    Config(#[from] serde_json::Error),
+    /// The designs.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// IPC.
+    #[error(transparent)]
+    Wire(#[from] wire::WireError),
+}
+
+/// Runs one node process; returns how it ended and its counters as a JSON line.
+///
+/// # Errors
+/// [`NodeError`].
+pub fn run_node(
+    role: NodeRole,
+    run: &wire::RunConfig,
+    token: u64,
+    config_json: &str,
+    spin: Duration,
+) -> Result<(ExitReason, String), NodeError> {
+    let config: RunConfig = serde_json::from_str(config_json)?;
+    let setup = Setup::new(&config)?;
+    let (reason, counters) = match role {
+        NodeRole::Plant => {
+            let (r, c) = plant::run::run(
+                plant::node::PlantNode::new(setup.plant_sim(), token),
+                run,
+                spin,
+            )?;
+            (
+                r,
+                format!(
+                    r#"{{"node":"plant","rejected":{},"held":{},"stale":{},"gaps":{}}}"#,
+                    c.rejected, c.held, c.stale, c.gaps
+                ),
+            )
+        }
+        NodeRole::Estimator => {
+            let (r, c) = estimator::run::run(
+                estimator::EstimatorNode::new(setup.filter(), token),
+                run,
+                spin,
+            )?;
+            (
+                r,
+                format!(
+                    r#"{{"node":"estimator","rejected":{},"stale":{},"gaps":{},"missing_command":{}}}"#,
+                    c.rejected, c.stale, c.gaps, c.missing_command
+                ),
+            )
+        }
+        NodeRole::Controller { kind, id } => {
+            let logic = controller::node::ControllerNode::new(setup.controller(kind)?, id, token);
+            let (r, c) = controller::run::run(logic, &format!("controller-{id}"), run, spin)?;
+            (
+                r,
+                format!(
+                    r#"{{"node":"controller-{id}","kind":"{kind}","rejected":{},"gaps":{},"commands":{}}}"#,
+                    c.rejected, c.gaps, c.commands
+                ),
+            )
+        }
+    };
+    Ok((reason, counters))
+}

@@ -1,0 +1,62 @@
+//! Helpers shared by the end-to-end tests: run the real binary in a scratch directory.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// A fresh scratch directory for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("e2e")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+/// Runs `helirig` with `args`.
+pub fn helirig(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_helirig"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+/// A `Command` for `helirig` (for tests that start it in the background).
+pub fn helirig_command(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_helirig"));
+    c.args(args);
+    c
+}
+
+/// Parses a summary JSON file.
+pub fn summary(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("summary written"))
+        .expect("summary is JSON")
+}
+
+/// Asserts that iceoryx2's own listing shows no node and no service of the run.
+pub fn assert_no_stale_resources(run_id: &str) {
+    let run = wire::RunConfig::new(wire::RunId::new(run_id).expect("run id"));
+    let census = run.node_census().expect("node listing");
+    assert_eq!(
+        (census.alive, census.dead),
+        (0, 0),
+        "run {run_id}: nodes left: {census:?}"
+    );
+    let services = run.list_services().expect("service listing");
+    assert!(
+        services.is_empty(),
+        "run {run_id}: services left: {services:?}"
+    );
+}
+
+/// Output of a command as text, for messages.
+pub fn text(out: &Output) -> String {
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}

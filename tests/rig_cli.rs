@@ -1,0 +1,53 @@
+//! `helirig run` refuses bad scenarios and flags with a clear message and exit code 2.
+
+mod common;
+
+use common::{helirig, scratch, text};
+
+fn assert_usage_error(args: &[&str], needle: &str) {
+    let out = helirig(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: wants {needle:?} in {stderr}"
+    );
+}
+
+#[test]
+fn bad_flags_are_refused() {
+    assert_usage_error(
+        &["run", "--controller", "pid"],
+        "unknown controller kind \"pid\"",
+    );
+    assert_usage_error(&["run", "--duration=-1"], "positive number of seconds");
+    assert_usage_error(&["run", "--noise", "maybe"], "maybe");
+    assert_usage_error(&["run", "--seed", "x"], "--seed");
+    assert_usage_error(
+        &["run", "--scenario", "/nonexistent.toml"],
+        "/nonexistent.toml",
+    );
+}
+
+#[test]
+fn bad_scenario_file_names_file_line_and_field() {
+    let dir = scratch("bad-scenario");
+    let path = dir.join("bad.toml");
+    let text =
+        include_str!("../scenarios/helix.toml").replace("period_s = 50.0", "period_s = -50.0");
+    std::fs::write(&path, &text).expect("write");
+    let p = path.to_str().expect("utf-8");
+    assert_usage_error(&["run", "--scenario", p], &format!("{p}:"));
+    assert_usage_error(&["run", "--scenario", p], "reference.period_s");
+    let text = include_str!("../scenarios/helix.toml").replace("seed = 1", "seed = 1\nsped = 3");
+    std::fs::write(&path, text).expect("write");
+    assert_usage_error(&["run", "--scenario", p], "unknown field `sped`");
+}
+
+#[test]
+fn bad_model_in_run_is_a_usage_error() {
+    assert_usage_error(
+        &["run", "--model", "/nonexistent/model.toml"],
+        "/nonexistent/model.toml",
+    );
+}

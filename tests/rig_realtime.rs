@@ -1,0 +1,107 @@
+//! The rig in real time and under Ctrl-C, end to end with the real binary. Timing figures are
+//! reported, never asserted against a wall-clock limit.
+
+mod common;
+
+use common::{assert_no_stale_resources, helirig, helirig_command, scratch, summary, text};
+use std::time::Duration;
+
+#[test]
+fn short_real_time_run_completes_and_reports_its_timing() {
+    let dir = scratch("realtime");
+    let sum = dir.join("s.json");
+    let out = helirig(&[
+        "run",
+        "--quiet",
+        "--duration",
+        "3",
+        "--summary-json",
+        sum.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let s = summary(&sum);
+    assert_eq!(s["ticks"], 300);
+    assert_eq!(s["mode"], "real_time");
+    for key in ["loop_latency_us", "tick_jitter_us"] {
+        for p in ["p50", "p99", "max"] {
+            assert!(
+                s[key][p].as_f64().is_some_and(|v| v >= 0.0),
+                "{key}.{p} reported"
+            );
+        }
+    }
+    assert!(
+        s["loop_latency_us"]["p50"]
+            .as_f64()
+            .is_some_and(|v| v > 0.0),
+        "latency measured"
+    );
+    assert!(s["deadline_misses"].as_u64().is_some(), "misses reported");
+    eprintln!(
+        "real time, 3 s: latency {} jitter {} misses {}",
+        s["loop_latency_us"], s["tick_jitter_us"], s["deadline_misses"]
+    );
+    assert_no_stale_resources(s["run_id"].as_str().expect("id"));
+}
+
+/// Starts a 60 s real-time run, interrupts it after about a second, and checks what it left.
+fn interrupt(name: &str, whole_group: bool) {
+    use std::os::unix::process::CommandExt;
+    let dir = scratch(name);
+    let (sum, rec) = (dir.join("s.json"), dir.join("r.bin"));
+    let mut cmd = helirig_command(&[
+        "run",
+        "--quiet",
+        "--duration",
+        "60",
+        "--summary-json",
+        sum.to_str().expect("utf-8"),
+        "--record",
+        rec.to_str().expect("utf-8"),
+    ]);
+    cmd.process_group(0).stdout(std::process::Stdio::null());
+    let mut child = cmd.spawn().expect("spawn");
+    // Wait until ticks flow (the recording grows), then interrupt.
+    let started = std::time::Instant::now();
+    while std::fs::metadata(&rec).map_or(0, |m| m.len()) < 20_000
+        && started.elapsed() < Duration::from_secs(30)
+    {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let target = if whole_group {
+        format!("-{}", child.id())
+    } else {
+        child.id().to_string()
+    };
+    let killed = std::process::Command::new("kill")
+        .args(["-INT", "--", &target])
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let status = child.wait().expect("wait");
+    assert_eq!(status.code(), Some(130), "{name}: exit code after Ctrl-C");
+    let s = summary(&sum);
+    assert_eq!(s["interrupted"], true);
+    let ticks = s["ticks"].as_u64().expect("ticks");
+    assert!(
+        ticks > 0 && ticks < 6000,
+        "{name}: stopped early with {ticks} ticks"
+    );
+    let (_, records) = supervisor::recording::read(&rec).expect("recording complete and readable");
+    assert_eq!(
+        records.len() as u64,
+        ticks,
+        "{name}: every recorded tick is in the file"
+    );
+    assert_no_stale_resources(s["run_id"].as_str().expect("id"));
+}
+
+#[test]
+fn ctrl_c_to_the_supervisor_leaves_a_complete_recording_and_no_resources() {
+    interrupt("sigint-supervisor", false);
+}
+
+#[test]
+fn ctrl_c_to_the_whole_process_group_leaves_a_complete_recording_and_no_resources() {
+    interrupt("sigint-group", true);
+}
