@@ -33,6 +33,10 @@ enum Command {
     Design(DesignArgs),
     /// Fly a scenario: plant, estimator and controller as separate processes over iceoryx2.
     Run(RunArgs),
+    /// Re-stream a `--record` file to Rerun with the same entity paths as the live run.
+    Replay(ReplayArgs),
+    /// Swap the controller of a running rig (live, bumpless, zero ticks lost).
+    Swap(SwapArgs),
     /// Internal: one node process of a running rig (started by `helirig run`).
     #[command(hide = true)]
     Node(NodeArgs),
@@ -70,6 +74,73 @@ struct RunArgs {
     /// Do not print the live progress line.
     #[arg(long)]
     quiet: bool,
+    /// Schedule a live swap at S seconds to KIND (repeatable), e.g. 30:hinf.
+    #[arg(long, value_name = "S:KIND")]
+    swap_at: Vec<String>,
+    /// Inject a fault (repeatable): kill:controller@20, nan:command@12, drop:measurement@5+2,
+    /// delay:command@8+1:3.
+    #[arg(long, value_name = "SPEC")]
+    fault: Vec<String>,
+    /// Start swapped-in and restarted controllers at zero state instead of bumplessly.
+    #[arg(long)]
+    no_bumpless: bool,
+    /// Internal (tests): use this run id instead of a generated one.
+    #[arg(long, hide = true, value_name = "ID")]
+    run_id: Option<String>,
+    #[command(flatten)]
+    sink: SinkArgs,
+}
+
+/// Where the Rerun stream goes; none given: a viewer listening on the default port, otherwise
+/// `runs/<scenario>-<timestamp>.rrd`.
+#[derive(clap::Args)]
+#[group(multiple = false)]
+struct SinkArgs {
+    /// Write the Rerun recording to this file.
+    #[arg(long, value_name = "FILE.rrd")]
+    save: Option<std::path::PathBuf>,
+    /// Start a Rerun viewer (`rerun` on PATH) and stream to it.
+    #[arg(long)]
+    spawn: bool,
+    /// Stream to a Rerun viewer at host:port or a rerun+http://…/proxy URL.
+    #[arg(long, value_name = "ADDR")]
+    connect: Option<String>,
+}
+
+impl SinkArgs {
+    fn sink(&self, scenario: &str) -> supervisor::viz::Sink {
+        use supervisor::viz::Sink;
+        match (&self.save, self.spawn, &self.connect) {
+            (Some(p), _, _) => Sink::Save(p.clone()),
+            (_, true, _) => Sink::Spawn,
+            (_, _, Some(a)) => Sink::Connect(a.clone()),
+            _ => Sink::Auto {
+                scenario: scenario.to_owned(),
+            },
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct SwapArgs {
+    /// The controller to swap to: lqi, lqgi, h2, hinf, mixed.
+    #[arg(long, value_name = "KIND")]
+    to: String,
+    /// The run id `helirig run` printed (optional with one rig running).
+    #[arg(long, value_name = "ID")]
+    run: Option<String>,
+    /// How long to wait for the outcome, seconds.
+    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = positive_seconds)]
+    timeout: f64,
+}
+
+#[derive(clap::Args)]
+struct ReplayArgs {
+    /// A file written by `helirig run --record`.
+    #[arg(value_name = "FILE.bin")]
+    file: std::path::PathBuf,
+    #[command(flatten)]
+    sink: SinkArgs,
 }
 
 #[derive(clap::Args)]
@@ -95,6 +166,9 @@ struct NodeArgs {
     /// Controller wire id.
     #[arg(long, default_value_t = 1)]
     id: u32,
+    /// Bumpless tracking (the controller takes over a running loop).
+    #[arg(long)]
+    bumpless: bool,
 }
 
 #[derive(clap::Args)]
@@ -192,6 +266,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Model(args) => model(&args),
         Command::Design(args) => design(&args),
         Command::Run(args) => run_cmd(&args),
+        Command::Replay(args) => replay(&args),
+        Command::Swap(args) => swap(&args),
         Command::Node(args) => node(&args),
     }
 }
@@ -263,13 +339,29 @@ fn run_cmd(args: &RunArgs) -> Result<()> {
     if let Some(n) = &args.noise {
         config.noise.enabled = n == "on";
     }
+    for spec in &args.swap_at {
+        config
+            .swaps
+            .push(supervisor::plan::SwapEntry::parse(spec).map_err(UsageError)?);
+    }
+    for spec in &args.fault {
+        config
+            .faults
+            .push(supervisor::plan::FaultEntry::parse(spec).map_err(UsageError)?);
+    }
+    if args.no_bumpless {
+        config.controller.bumpless = false;
+    }
+    let sink = args.sink.sink(&config.scenario);
     let request = supervisor::launch::RunRequest {
+        sink,
         config,
         lockstep: args.lockstep,
         summary_json: args.summary_json.clone(),
         record: args.record.clone(),
         progress: !args.quiet,
         exe: std::env::current_exe()?,
+        run_id: args.run_id.clone(),
     };
     let report = supervisor::launch::run(&request)?;
     println!("{}", supervisor::launch::table(&report.summary));
@@ -279,6 +371,7 @@ fn run_cmd(args: &RunArgs) -> Result<()> {
     if let Some(p) = &args.summary_json {
         println!("summary: {}", p.display());
     }
+    print_viz(&report.viz);
     if let Some(f) = &report.outcome.fatal {
         anyhow::bail!("the run ended early: {f}");
     }
@@ -292,6 +385,34 @@ fn run_cmd(args: &RunArgs) -> Result<()> {
     Ok(())
 }
 
+/// The end of the Rerun stream: where it went, the `.rrd` path, drops and warnings.
+fn print_viz(v: &supervisor::viz::VizReport) {
+    match &v.saved_to {
+        Some(p) => println!("rerun recording: {}", p.display()),
+        None => println!("rerun: streamed to {}", v.target),
+    }
+    if v.dropped > 0 {
+        eprintln!(
+            "rerun: {} samples dropped (logging could not keep up)",
+            v.dropped
+        );
+    }
+    if let Some(w) = &v.warning {
+        eprintln!("rerun: {w}");
+    }
+}
+
+fn replay(args: &ReplayArgs) -> Result<()> {
+    let report = supervisor::viz::replay(&args.file, |scenario| args.sink.sink(scenario))?;
+    println!(
+        "replayed {} ticks from {}",
+        report.ticks,
+        args.file.display()
+    );
+    print_viz(&report);
+    Ok(())
+}
+
 fn node(args: &NodeArgs) -> Result<()> {
     use supervisor::launch::NodeRole;
     let role = match args.role.as_str() {
@@ -299,12 +420,61 @@ fn node(args: &NodeArgs) -> Result<()> {
         "estimator" => NodeRole::Estimator,
         _ => {
             let kind = parse_kind(args.kind.as_deref().unwrap_or("lqi"))?;
-            NodeRole::Controller { kind, id: args.id }
+            NodeRole::Controller {
+                kind,
+                id: args.id,
+                bumpless: args.bumpless,
+            }
         }
     };
     let run: wire::RunConfig = args.run.parse()?;
     let spin = std::time::Duration::from_micros(args.spin_us);
-    let (_, counters) = supervisor::launch::run_node(role, &run, args.token, &args.config, spin)?;
+    let (reason, counters) =
+        supervisor::launch::run_node(role, &run, args.token, &args.config, spin)?;
     println!("{counters}");
+    if reason == wire::ExitReason::ParentGone {
+        // The supervisor died without cleaning up: the last node out removes its stale
+        // resources and the run's domain (close_domain does nothing while a node is left).
+        let _ = run.close_domain();
+    }
     Ok(())
+}
+
+fn swap(args: &SwapArgs) -> Result<()> {
+    parse_kind(&args.to)?;
+    let id = match &args.run {
+        Some(id) => id.clone(),
+        None => {
+            let running = supervisor::registry::running();
+            match running.as_slice() {
+                [one] => one.clone(),
+                [] => {
+                    return Err(UsageError(format!(
+                        "no running rig found in {}; give --run ID",
+                        supervisor::registry::dir().display()
+                    ))
+                    .into());
+                }
+                many => {
+                    return Err(UsageError(format!(
+                        "{} rigs are running ({}); give --run ID",
+                        many.len(),
+                        many.join(", ")
+                    ))
+                    .into());
+                }
+            }
+        }
+    };
+    let run: wire::RunConfig = id.parse()?;
+    let timeout = std::time::Duration::from_secs_f64(args.timeout);
+    let r = supervisor::rig::remote::request_swap(&run, &args.to, timeout)?;
+    let from = wire::decode_fixed_str(&r.from_kind);
+    let to = wire::decode_fixed_str(&r.to_kind);
+    if r.is_ok() {
+        println!("run {id}: swapped {from} -> {to} at tick {}", r.tick);
+        Ok(())
+    } else {
+        anyhow::bail!("run {id}: swap {from} -> {to} refused: {}", r.reason())
+    }
 }

@@ -99,6 +99,21 @@ fn lqgi_in_lockstep_matches_the_in_process_loop() {
 }
 
 #[test]
+fn h2_in_lockstep_matches_the_in_process_loop() {
+    assert_matches_in_process("h2");
+}
+
+#[test]
+fn hinf_in_lockstep_matches_the_in_process_loop() {
+    assert_matches_in_process("hinf");
+}
+
+#[test]
+fn mixed_in_lockstep_matches_the_in_process_loop() {
+    assert_matches_in_process("mixed");
+}
+
+#[test]
 fn same_seed_gives_identical_records_and_another_seed_other_noise() {
     let (_, a) = fly("det-a", "lqgi", "2", "11");
     let (_, b) = fly("det-b", "lqgi", "2", "11");

@@ -1,6 +1,12 @@
 //! The controller node's logic without IPC: pair the reference of Tick k with the measurement
 //! of tick k (true state, estimate or outputs, per the design), step the controller, and emit
 //! Command k.
+//!
+//! A controller started by a live swap (or a restart) runs with bumpless tracking: until it has
+//! commanded a tick at which it is the active controller, it re-initializes its state before
+//! every step so that its output matches the input the plant applied last
+//! ([`DiscreteController::initialize_bumpless`], with `Truth::applied_u_rad`). Its first active
+//! output therefore continues the old controller's input instead of jumping.
 
 use crate::runtime::{DiscreteController, Measurement as Source};
 use nalgebra::DVector;
@@ -27,6 +33,10 @@ pub struct ControllerNode {
     measured: Option<(u64, DVector<f64>)>,
     last_tick: Option<u64>,
     counters: ControllerCounters,
+    bumpless: bool,
+    was_active: bool,
+    active_at: Option<(u64, u32)>,
+    applied: Option<(u64, [f64; N_INPUTS])>,
 }
 
 impl ControllerNode {
@@ -40,7 +50,22 @@ impl ControllerNode {
             measured: None,
             last_tick: None,
             counters: ControllerCounters::default(),
+            bumpless: false,
+            was_active: false,
+            active_at: None,
+            applied: None,
         }
+    }
+
+    /// Turns bumpless tracking on (for a controller that takes over a running loop).
+    pub fn with_bumpless(mut self, on: bool) -> Self {
+        self.bumpless = on;
+        self
+    }
+
+    /// This controller's wire id.
+    pub fn id(&self) -> u32 {
+        self.id
     }
 
     /// Counters so far.
@@ -74,16 +99,25 @@ impl ControllerNode {
                 tick.header.sim_time_s,
                 tick.reference_body_ftps,
             ));
+            self.active_at = Some((tick.header.tick, tick.active_controller_id));
         }
     }
 
-    /// Truth k (used by full-state designs).
+    /// Truth k: the true state (full-state designs) and the input applied at k−1 (bumpless
+    /// tracking).
     pub fn on_truth(&mut self, truth: &Truth) {
-        if self.source() == Source::TrueState
-            && self.accept(truth.header.run_token, truth.is_finite())
-        {
-            self.measured = Some((truth.header.tick, DVector::from_row_slice(truth.x())));
+        let wanted = self.source() == Source::TrueState || self.tracking();
+        if wanted && self.accept(truth.header.run_token, truth.is_finite()) {
+            if self.source() == Source::TrueState {
+                self.measured = Some((truth.header.tick, DVector::from_row_slice(truth.x())));
+            }
+            self.applied = Some((truth.header.tick, truth.applied_u_rad));
         }
+    }
+
+    /// Whether bumpless tracking is still on (not yet commanded an active tick).
+    pub fn tracking(&self) -> bool {
+        self.bumpless && !self.was_active
     }
 
     /// Estimate k (used by estimate-feedback designs).
@@ -112,12 +146,28 @@ impl ControllerNode {
             self.measured = None;
             return None;
         }
+        let tracking = self.tracking();
+        let applied = match self.applied {
+            Some((ka, u)) if ka == k => Some(u),
+            _ => None,
+        };
+        if tracking && applied.is_none() {
+            // Wait for Truth k (sent with the measurement): it carries the input applied at k−1.
+            return None;
+        }
         if self.last_tick.is_some_and(|last| k > last + 1) {
             self.counters.gaps += 1;
         }
         let e = DVector::from_iterator(3 + m.len(), r.iter().copied().chain(m.iter().copied()));
+        if let (true, Some(u)) = (tracking, applied) {
+            self.controller
+                .initialize_bumpless(&DVector::from_row_slice(&u), &e);
+        }
         let out = self.controller.step(&e);
         self.last_tick = Some(k);
+        if self.active_at == Some((k, self.id)) {
+            self.was_active = true;
+        }
         self.counters.commands += 1;
         let mut u = [0.0; N_INPUTS];
         let mut demand = [0.0; N_INPUTS];

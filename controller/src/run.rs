@@ -6,8 +6,8 @@ use crate::runtime::Measurement as Source;
 use core::time::Duration;
 use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
 use wire::{
-    Command, Endpoint, Estimate, ExitReason, Measurement, Role, RunConfig, Tick, Topic, Truth,
-    WireError,
+    Command, Control, ControlKind, Endpoint, Estimate, ExitReason, Measurement, Role, RunConfig,
+    Tick, Topic, Truth, WireError,
 };
 
 /// How long one wait may block before the loop checks for signals and a vanished parent.
@@ -28,14 +28,26 @@ pub fn run(
     let truths = ep.subscriber::<Truth>(NODE_SUBSCRIBER_BUFFER)?;
     let estimates = ep.subscriber::<Estimate>(NODE_SUBSCRIBER_BUFFER)?;
     let measurements = ep.subscriber::<Measurement>(NODE_SUBSCRIBER_BUFFER)?;
+    let controls = ep.subscriber::<Control>(NODE_SUBSCRIBER_BUFFER)?;
     let commands = ep.publisher::<Command>()?;
     let wake_plant = ep.wake_notifier(Role::Plant)?;
-    let wake_supervisor = ep.wake_notifier(Role::Supervisor)?;
     ep.announce_ready()?;
     let source = logic.source();
+    let id = logic.id();
     loop {
         let mut stopped = false;
         ep.wait(POLL_TIMEOUT, || -> Result<bool, WireError> {
+            // A Stop addressed to this controller (or to all, id 0) with the run's token.
+            while let Some(c) = receive_next(&controls)? {
+                let addressed = c.controller_id == id || c.controller_id == 0;
+                if addressed
+                    && c.header.run_token == logic.run_token()
+                    && c.kind() == Some(ControlKind::Stop)
+                {
+                    stopped = true;
+                    return Ok(true);
+                }
+            }
             while let Some(t) = receive_next(&ticks)? {
                 if t.is_stop() && t.header.run_token == logic.run_token() {
                     stopped = true;
@@ -45,7 +57,7 @@ pub fn run(
             }
             // Only the measurement this design uses is handled; the others are drained.
             while let Some(x) = receive_next(&truths)? {
-                if source == Source::TrueState {
+                if source == Source::TrueState || logic.tracking() {
                     logic.on_truth(&x);
                 }
             }
@@ -63,8 +75,8 @@ pub fn run(
                 return Ok(false);
             };
             send(&commands, c)?;
+            // The supervisor records commands when the plant reports them applied.
             notify(&wake_plant, Topic::Command)?;
-            notify(&wake_supervisor, Topic::Command)?;
             Ok(true)
         })?;
         if stopped {

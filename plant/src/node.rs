@@ -13,8 +13,11 @@ pub const MAX_SANE_COMMAND_RAD: f64 = 10.0;
 /// What the plant counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlantCounters {
-    /// Samples refused: wrong run token, non-finite, out of range.
+    /// Samples refused: wrong run token, non-finite, out of range, or a command from a
+    /// controller id the supervisor did not start (neither active nor shadow at that tick).
     pub rejected: u64,
+    /// Of `rejected`: commands from an unknown controller id.
+    pub foreign: u64,
     /// Ticks on which the last command was held.
     pub held: u64,
     /// Commands for a tick other than the pending one (late or early).
@@ -32,7 +35,7 @@ pub enum CommandOutcome {
     Shadow,
     /// For another tick.
     Stale,
-    /// Refused (token, non-finite, range).
+    /// Refused (token, non-finite, range, unknown controller id).
     Rejected,
 }
 
@@ -40,8 +43,13 @@ pub enum CommandOutcome {
 struct Pending {
     tick: u64,
     active_id: u32,
+    shadow_id: u32,
+    delay: u64,
     noise: Vec<f64>,
 }
+
+/// Accepted commands kept for the command-delay fault (ticks).
+const DELAY_HISTORY: usize = 256;
 
 #[derive(Debug, Clone, Copy, Default)]
 struct LastApplied {
@@ -61,6 +69,7 @@ pub struct PlantNode {
     last: Option<LastApplied>,
     next_tick: u64,
     counters: PlantCounters,
+    history: std::collections::VecDeque<(u64, [f64; N_INPUTS])>,
 }
 
 impl PlantNode {
@@ -73,6 +82,7 @@ impl PlantNode {
             last: None,
             next_tick: 0,
             counters: PlantCounters::default(),
+            history: std::collections::VecDeque::with_capacity(DELAY_HISTORY),
         }
     }
 
@@ -119,6 +129,8 @@ impl PlantNode {
         self.pending = Some(Pending {
             tick: k,
             active_id: tick.active_controller_id,
+            shadow_id: tick.shadow_controller_id,
+            delay: tick.command_delay(),
             noise: tick.process_noise().to_vec(),
         });
         self.next_tick = k + 1;
@@ -139,7 +151,13 @@ impl PlantNode {
             self.counters.stale += 1;
             return CommandOutcome::Stale;
         };
-        if command.controller_id != pending.active_id {
+        let id = command.controller_id;
+        if id == 0 || (id != pending.active_id && id != pending.shadow_id) {
+            self.counters.rejected += 1;
+            self.counters.foreign += 1;
+            return CommandOutcome::Rejected;
+        }
+        if id != pending.active_id {
             return CommandOutcome::Shadow;
         }
         if command.header.tick != pending.tick {
@@ -147,7 +165,23 @@ impl PlantNode {
             return CommandOutcome::Stale;
         }
         let k = pending.tick;
-        self.apply(Some(command.u_rad), now_ns);
+        let delay = pending.delay;
+        if self.history.len() == DELAY_HISTORY {
+            self.history.pop_front();
+        }
+        self.history.push_back((k, command.u_rad));
+        if delay == 0 {
+            self.apply(Some(command.u_rad), now_ns);
+            return CommandOutcome::Applied(k);
+        }
+        // Command-delay fault: apply the command of tick k − n (held if there is none).
+        let old = k.checked_sub(delay).and_then(|t| {
+            self.history
+                .iter()
+                .find(|(tick, _)| *tick == t)
+                .map(|(_, u)| *u)
+        });
+        self.apply(old, now_ns);
         CommandOutcome::Applied(k)
     }
 

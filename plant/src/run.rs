@@ -59,11 +59,14 @@ pub fn run(
                     return Ok(true);
                 }
                 if let Some((m, truth)) = logic.on_tick(&t, wire::mono_now_ns()) {
-                    send(&measurements, m)?;
+                    // Fault injection: a dropped measurement is never published.
+                    if !t.drops_measurement() {
+                        send(&measurements, m)?;
+                    }
                     send(&truths, truth)?;
                     notify(&wake_estimator, Topic::Measurement)?;
                     notify(&wake_controller, Topic::Measurement)?;
-                    notify(&wake_supervisor, Topic::Truth)?;
+                    // The supervisor is woken by the APPLIED event of this tick, not by its truth.
                     progress = true;
                 }
             }

@@ -5,6 +5,7 @@ use crate::recording;
 use crate::rig::{self, RigError, RigOptions, RigOutcome};
 use crate::setup::{RunConfig, Setup, SetupError};
 use crate::summary::{Metrics, Percentiles, RunSummary, rejected_total};
+use crate::viz::{self, Viz};
 use controller::Kind;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -25,6 +26,10 @@ pub struct RunRequest {
     pub progress: bool,
     /// The helirig binary.
     pub exe: PathBuf,
+    /// Where the Rerun stream goes.
+    pub sink: viz::Sink,
+    /// Use this run id instead of a generated one (tests open the run's services with it).
+    pub run_id: Option<String>,
 }
 
 /// Why a run failed.
@@ -39,6 +44,9 @@ pub enum LaunchError {
     /// Recording.
     #[error(transparent)]
     Recording(#[from] recording::RecordingError),
+    /// Streaming to Rerun.
+    #[error(transparent)]
+    Viz(#[from] viz::VizError),
     /// Writing the summary.
     #[error("{path}: cannot write the summary")]
     Summary {
@@ -63,6 +71,8 @@ pub struct RunReport {
     pub summary: RunSummary,
     /// The rig's outcome.
     pub outcome: RigOutcome,
+    /// How the Rerun stream ended.
+    pub viz: viz::VizReport,
 }
 
 /// Flies a run and writes its outputs.
@@ -72,8 +82,13 @@ pub struct RunReport {
 pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
     let setup = Setup::new(&req.config)?;
     // Fail before launching anything if the controller cannot be designed.
-    setup.design(req.config.controller.kind)?;
-    let run = wire::RunConfig::new(RunId::generate());
+    if req.config.controller.command.is_none() {
+        setup.design(req.config.controller.kind)?;
+    }
+    let run = wire::RunConfig::new(match &req.run_id {
+        Some(id) => RunId::new(id).map_err(rig::RigError::from)?,
+        None => RunId::generate(),
+    });
     eprintln!(
         "helirig run {}: scenario {}, model {} ({}), controller {}, {} ticks, {}",
         run.run_id,
@@ -102,12 +117,42 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         )?),
         None => None,
     };
+    let mut viz = Viz::start(
+        req.sink.clone(),
+        &viz::RecordingInfo {
+            model: setup.model.name.clone(),
+            model_source: setup.model.source.clone(),
+            scenario: req.config.scenario.clone(),
+            controller: req.config.controller.kind.name().to_owned(),
+            seed: req.config.seed,
+            run_id: run.run_id.as_str().to_owned(),
+        },
+    )?;
+    viz.event(
+        0.0,
+        0,
+        &format!("start: controller {}", req.config.controller.kind),
+    );
     let mut write_error = None;
-    let outcome = rig::fly(&setup, &opts, &mut |r| {
-        if let Some(Err(e)) = writer.as_mut().map(|w| w.push(r)) {
-            write_error.get_or_insert(e);
+    let outcome = rig::fly(&setup, &opts, &mut |o| match o {
+        rig::RigOutput::Record(r) => {
+            viz.record(r);
+            if let Some(Err(e)) = writer.as_mut().map(|w| w.push(r)) {
+                write_error.get_or_insert(e);
+            }
         }
+        rig::RigOutput::Event {
+            sim_time_s,
+            tick,
+            text,
+        } => viz.event(sim_time_s, tick, text),
     })?;
+    let (t, k) = outcome
+        .records
+        .last()
+        .map_or((0.0, 0), |r| (r.sim_time_s, r.tick));
+    viz.event(t, k, &format!("stop: {} ticks", outcome.records.len()));
+    let viz = viz.finish()?;
     if let Some(e) = write_error {
         return Err(e.into());
     }
@@ -122,7 +167,11 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
             source,
         })?;
     }
-    Ok(RunReport { summary, outcome })
+    Ok(RunReport {
+        summary,
+        outcome,
+        viz,
+    })
 }
 
 fn token() -> u64 {
@@ -149,9 +198,9 @@ pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcom
         held_ticks: m.held_ticks,
         deadline_misses: m.held_ticks,
         rejected_samples: rejected_total(&o.node_exits),
-        swaps: Vec::new(),
-        restarts: 0,
-        controller: config.controller.kind.name().to_owned(),
+        swaps: o.swaps.clone(),
+        restarts: o.restarts,
+        controller: o.final_controller.clone(),
         seed: config.seed,
         rms_error: m.rms_error,
         max_abs_input_rad: m.max_abs_input_rad,
@@ -242,6 +291,8 @@ pub enum NodeRole {
         kind: Kind,
         /// Wire id.
         id: u32,
+        /// Bumpless tracking (a controller that takes over a running loop).
+        bumpless: bool,
     },
 }
 
@@ -282,8 +333,8 @@ pub fn run_node(
             (
                 r,
                 format!(
-                    r#"{{"node":"plant","rejected":{},"held":{},"stale":{},"gaps":{}}}"#,
-                    c.rejected, c.held, c.stale, c.gaps
+                    r#"{{"node":"plant","rejected":{},"foreign":{},"held":{},"stale":{},"gaps":{}}}"#,
+                    c.rejected, c.foreign, c.held, c.stale, c.gaps
                 ),
             )
         }
@@ -301,8 +352,9 @@ pub fn run_node(
                 ),
             )
         }
-        NodeRole::Controller { kind, id } => {
-            let logic = controller::node::ControllerNode::new(setup.controller(kind)?, id, token);
+        NodeRole::Controller { kind, id, bumpless } => {
+            let logic = controller::node::ControllerNode::new(setup.controller(kind)?, id, token)
+                .with_bumpless(bumpless);
             let (r, c) = controller::run::run(logic, &format!("controller-{id}"), run, spin)?;
             (
                 r,

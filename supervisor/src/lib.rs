@@ -5,15 +5,18 @@
 pub mod inproc;
 pub mod launch;
 pub mod noise;
+pub mod plan;
 pub mod progress;
 pub mod record;
 pub mod recording;
 pub mod reference;
+pub mod registry;
 pub mod report;
 pub mod rig;
 pub mod scenario;
 pub mod setup;
 pub mod summary;
+pub mod viz;
 
 pub use scenario::{Scenario, ScenarioError};
 pub use setup::{RunConfig, Setup, SetupError};

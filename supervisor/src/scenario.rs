@@ -1,6 +1,7 @@
 //! Scenario files: what to fly, with which controller, noise, swaps and faults. TOML read with
 //! serde (`deny_unknown_fields`); every error names the file, line and field.
 
+use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::reference::Reference;
 use controller::{DesignWeights, Kind};
 use plant::source::{line_column, toml_error_location, toml_error_message};
@@ -49,6 +50,16 @@ pub struct Scenario {
     /// Design weights (defaults: the paper's).
     #[serde(default)]
     pub weights: DesignWeights,
+    /// Scheduled controller swaps (`[[swap]]`: `at_s` in s, `to` a controller kind).
+    #[serde(default)]
+    pub swap: Vec<Spanned<SwapEntry>>,
+    /// Injected faults (`[[fault]]`: `kind` kill|drop|nan|delay, `target`, `at_s` s,
+    /// `for_s` s, `ticks`).
+    #[serde(default)]
+    pub fault: Vec<Spanned<FaultEntry>>,
+    /// How dead nodes are restarted (`[restart]`: `attempts`, `backoff_ticks` in ticks).
+    #[serde(default)]
+    pub restart: RestartPolicy,
 }
 
 fn default_model() -> String {
@@ -69,6 +80,14 @@ pub struct ControllerSettings {
     /// Hold the integrators while an input saturates (off reproduces the paper exactly).
     #[serde(default = "yes")]
     pub anti_windup: bool,
+    /// Initialize a controller that takes over (swap, restart) bumplessly from the last
+    /// applied input (off: it starts at zero state, for comparison).
+    #[serde(default = "yes")]
+    pub bumpless: bool,
+    /// An external controller program and its arguments, started instead of `helirig node
+    /// controller` for the initial controller (see README "Writing your own controller").
+    #[serde(default)]
+    pub command: Option<Vec<String>>,
 }
 
 fn default_kind() -> Kind {
@@ -83,6 +102,8 @@ impl Default for ControllerSettings {
         Self {
             kind: default_kind(),
             anti_windup: true,
+            bumpless: true,
+            command: None,
         }
     }
 }
@@ -285,6 +306,30 @@ impl Scenario {
                 "noise",
                 s.reference.span(),
                 "noise standard deviations must be finite and non-negative".to_owned(),
+            ));
+        }
+        for f in &s.fault {
+            if let Some(m) = f.get_ref().problem() {
+                return Err(invalid("fault", f.span(), m));
+            }
+        }
+        for w in &s.swap {
+            let at = w.get_ref().at_s;
+            if !(at.is_finite() && at >= 0.0) {
+                return Err(invalid(
+                    "swap.at_s",
+                    w.span(),
+                    format!("{at} must be a non-negative number of seconds"),
+                ));
+            }
+        }
+        if let Some(c) = &s.controller.command
+            && c.is_empty()
+        {
+            return Err(invalid(
+                "controller.command",
+                s.reference.span(),
+                "must name a program: [\"path\", \"args\"...]".to_owned(),
             ));
         }
         Ok(s)

@@ -4,6 +4,7 @@
 //! they compute identical matrices.
 
 use crate::noise::NoiseSource;
+use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::reference::Reference;
 use crate::scenario::{
     ControllerSettings, EstimatorMode, EstimatorSettings, NoiseEntry, NoiseSettings, Scenario,
@@ -40,6 +41,15 @@ pub struct RunConfig {
     pub reference: Reference,
     /// Design weights.
     pub weights: DesignWeights,
+    /// Scheduled swaps (scenario, then `--swap-at`).
+    #[serde(default)]
+    pub swaps: Vec<SwapEntry>,
+    /// Injected faults (scenario, then `--fault`).
+    #[serde(default)]
+    pub faults: Vec<FaultEntry>,
+    /// Restart policy for dead nodes.
+    #[serde(default)]
+    pub restart: RestartPolicy,
 }
 
 impl RunConfig {
@@ -56,6 +66,9 @@ impl RunConfig {
             estimator: s.estimator.clone(),
             reference: s.reference().clone(),
             weights: s.weights.clone(),
+            swaps: s.swap.iter().map(|w| w.get_ref().clone()).collect(),
+            faults: s.fault.iter().map(|f| f.get_ref().clone()).collect(),
+            restart: s.restart,
         }
     }
 

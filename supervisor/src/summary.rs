@@ -116,7 +116,7 @@ impl Percentiles {
     }
 }
 
-/// One swap of the active controller (filled by the live-swap work; empty otherwise).
+/// One swap of the active controller (or a refused attempt).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SwapSummary {
     /// Tick from which the new controller was active (or the request tick, if refused).
@@ -129,6 +129,8 @@ pub struct SwapSummary {
     pub ok: bool,
     /// Why not, or "ok".
     pub reason: String,
+    /// Largest change of the applied input across the flip tick, rad (`None` if refused).
+    pub jump_rad: Option<f64>,
 }
 
 /// The `--summary-json` contract of DESIGN.md, plus a few descriptive keys.

@@ -11,7 +11,13 @@ fn setup(name: &str) -> Setup {
 #[test]
 fn lqi_tracks_the_helix_within_the_limits() {
     let s = setup("helix");
+    let started = std::time::Instant::now();
     let records = inproc::fly(&s, Kind::Lqi, s.config.ticks()).expect("fly");
+    // Reported, not asserted: the in-process rate is the yardstick of the lockstep rig's rate.
+    eprintln!(
+        "in-process loop: {:.0} ticks/s",
+        records.len() as f64 / started.elapsed().as_secs_f64()
+    );
     assert_eq!(records.len(), 10_000);
     let m = Metrics::of(&records);
     eprintln!("LQI helix: {m:?}");

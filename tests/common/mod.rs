@@ -22,10 +22,24 @@ pub fn helirig(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
+/// Runs `helirig` with `args` and Rerun enabled (for the tests of the Rerun sinks).
+pub fn helirig_rerun(args: &[&str]) -> Output {
+    helirig_command_rerun(args).output().expect("binary runs")
+}
+
+/// A `Command` for `helirig` with Rerun enabled.
+pub fn helirig_command_rerun(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_helirig"));
+    c.args(args).env_remove("RERUN");
+    c
+}
+
 /// A `Command` for `helirig` (for tests that start it in the background).
 pub fn helirig_command(args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_helirig"));
-    c.args(args);
+    // Tests that do not ask for a Rerun sink must not write runs/*.rrd or stream to a viewer
+    // that happens to be listening (RERUN=off is Rerun's own switch).
+    c.args(args).env("RERUN", "off");
     c
 }
 

@@ -7,7 +7,8 @@ use iceoryx2::prelude::ZeroCopySend;
 
 /// Version of the wire protocol. Bump it whenever a sample's layout or meaning changes; it is
 /// stored as the `helirig.wire_version` attribute of every service and checked on open.
-pub const WIRE_VERSION: u32 = 1;
+pub const WIRE_VERSION: u32 = 2;
+// Version 2: `Tick::shadow_controller_id` (was reserved), fault flags and delay in `Tick::flags`.
 
 /// Capacity of the state arrays in samples (the R-50 model has 13 states).
 pub const MAX_STATES: usize = 16;
@@ -23,6 +24,16 @@ pub const TICK_FLAG_STOP: u32 = 1 << 0;
 
 /// `Tick::flags` bit: the run is in lockstep mode (no wall-clock deadlines).
 pub const TICK_FLAG_LOCKSTEP: u32 = 1 << 1;
+
+/// `Tick::flags` bit (fault injection): the plant publishes no Measurement for this tick.
+pub const TICK_FLAG_DROP_MEASUREMENT: u32 = 1 << 2;
+
+/// `Tick::flags` bits 8..16 (fault injection): the plant applies the active controller's command
+/// of tick k − n instead of tick k (a transport delay of n ticks); 0 = no delay.
+pub const TICK_DELAY_SHIFT: u32 = 8;
+
+/// Mask of the delay field in `Tick::flags` (after shifting by [`TICK_DELAY_SHIFT`]).
+pub const TICK_DELAY_MASK: u32 = 0xff;
 
 /// Capacity of the controller-kind string in swap requests (`"lqi"`, `"hinf"`, ...).
 pub const KIND_LEN: usize = 16;
@@ -109,10 +120,12 @@ pub struct Tick {
     pub process_noise_len: u32,
     /// Id of the controller whose commands the plant applies at this tick.
     pub active_controller_id: u32,
-    /// Bit set of `TICK_FLAG_*`.
+    /// Bit set of `TICK_FLAG_*` (and the command delay, see [`TICK_DELAY_SHIFT`]).
     pub flags: u32,
-    /// Reserved, zero.
-    pub _reserved: u32,
+    /// Id of the second legitimate controller at this tick (the shadow during a swap, or the
+    /// old controller until it has exited); 0 if none. Commands from any id other than the
+    /// active and this one are rejected and counted.
+    pub shadow_controller_id: u32,
 }
 
 impl Tick {
@@ -126,8 +139,18 @@ impl Tick {
             process_noise_len: 0,
             active_controller_id,
             flags: 0,
-            _reserved: 0,
+            shadow_controller_id: 0,
         }
+    }
+
+    /// The command delay of this tick, ticks (fault injection; 0 normally).
+    pub fn command_delay(&self) -> u64 {
+        u64::from((self.flags >> TICK_DELAY_SHIFT) & TICK_DELAY_MASK)
+    }
+
+    /// True if the plant must drop this tick's measurement (fault injection).
+    pub fn drops_measurement(&self) -> bool {
+        self.flags & TICK_FLAG_DROP_MEASUREMENT != 0
     }
 
     /// The used part of `process_noise` (clamped to `MAX_STATES`).

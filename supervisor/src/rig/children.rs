@@ -1,9 +1,10 @@
 //! The node processes of a run: started from the helirig binary itself (`helirig node …`),
 //! watched for an early death, stopped, and reaped, with the counters each prints at exit.
 
-use std::io::Read;
+use std::io::{BufRead, Read};
 use std::path::Path;
 use std::process::{Child, ExitStatus, Stdio};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// A running node process.
@@ -12,6 +13,7 @@ pub struct NodeProcess {
     /// Name for messages (`plant`, `estimator`, `controller-1`).
     pub name: String,
     child: Child,
+    last_stderr: Arc<Mutex<String>>,
 }
 
 /// How a node process ended.
@@ -28,20 +30,37 @@ pub struct NodeExit {
 }
 
 /// Starts `exe` with `args` as node `name`. Its stdout (one JSON line of counters at exit) is
-/// piped to the supervisor; its stderr goes to the terminal, so its errors are seen.
+/// piped to the supervisor; its stderr is forwarded line by line to the terminal, and the last
+/// line is kept so that a failure can be quoted ([`NodeProcess::last_error`]).
 ///
 /// # Errors
 /// The spawn error.
 pub fn spawn(exe: &Path, name: &str, args: &[String]) -> std::io::Result<NodeProcess> {
-    let child = std::process::Command::new(exe)
+    let mut child = std::process::Command::new(exe)
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
-        .stderr(Stdio::inherit())
+        .stderr(Stdio::piped())
         .spawn()?;
+    let last_stderr = Arc::new(Mutex::new(String::new()));
+    if let Some(err) = child.stderr.take() {
+        let last = Arc::clone(&last_stderr);
+        let who = name.to_owned();
+        std::thread::spawn(move || {
+            for line in std::io::BufReader::new(err).lines().map_while(Result::ok) {
+                eprintln!("[{who}] {line}");
+                if !line.trim().is_empty()
+                    && let Ok(mut l) = last.lock()
+                {
+                    *l = line;
+                }
+            }
+        });
+    }
     Ok(NodeProcess {
         name: name.to_owned(),
         child,
+        last_stderr,
     })
 }
 
@@ -49,6 +68,19 @@ impl NodeProcess {
     /// The process id.
     pub fn pid(&self) -> u32 {
         self.child.id()
+    }
+
+    /// The last line the process wrote on stderr, if any (its error message when it failed).
+    pub fn last_error(&self) -> Option<String> {
+        let l = self.last_stderr.lock().ok()?.clone();
+        (!l.is_empty()).then_some(l)
+    }
+
+    /// Sends SIGKILL (fault injection) and waits for the process to be gone; its status is
+    /// then what [`NodeProcess::exited`] returns.
+    pub fn kill(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
     }
 
     /// Its exit status if it has exited (reaping it), without blocking.

@@ -6,22 +6,33 @@
 pub mod assemble;
 pub mod children;
 pub mod clock;
+pub mod crew;
+pub mod faults;
+mod flight;
+mod recorder;
+pub mod remote;
+pub mod swap;
 
 use crate::record::TickRecord;
 use crate::reference::TargetPath;
 use crate::setup::Setup;
+use crate::summary::SwapSummary;
 use assemble::Assembler;
-use children::{NodeExit, NodeProcess};
+use children::NodeExit;
+use controller::runtime::Measurement as Source;
+use crew::{ActiveController, Crew, Launch, node_args, spawn_controller};
+use flight::Flight;
 use iceoryx2::port::notifier::Notifier;
-use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::EventId;
-use std::collections::HashSet;
+use recorder::Recorder;
+use remote::SwapServer;
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
-use wire::ports::{self, RECORDER_SUBSCRIBER_BUFFER, Transport, notify, receive_next, send};
+use wire::ports::{self, RECORDER_SUBSCRIBER_BUFFER, Transport, notify, send};
 use wire::{
-    APPLIED_EVENT, Command, Estimate, Measurement, Role, SampleHeader, ServiceNames,
-    TICK_FLAG_LOCKSTEP, TICK_FLAG_STOP, Tick, Topic, Truth, Waiter, WireError,
+    Command, Control, Estimate, Measurement, Role, SampleHeader, ServiceNames, TICK_FLAG_LOCKSTEP,
+    TICK_FLAG_STOP, Tick, Topic, Truth, Waiter, WireError,
 };
 
 /// How long the nodes have to open their ports (debug builds start slowly).
@@ -100,58 +111,34 @@ pub struct RigOutcome {
     pub wall_time_s: f64,
     /// iceoryx2 dead nodes cleaned after the run.
     pub cleaned_nodes: usize,
+    /// Every swap attempted (the applied-input jump filled in for those that happened).
+    pub swaps: Vec<SwapSummary>,
+    /// Node restarts.
+    pub restarts: u64,
+    /// The controller active at the end (kind, or `external`).
+    pub final_controller: String,
 }
 
-struct Recorder {
-    measurements: Subscriber<Transport, Measurement, ()>,
-    truths: Subscriber<Transport, Truth, ()>,
-    estimates: Subscriber<Transport, Estimate, ()>,
-    commands: Subscriber<Transport, Command, ()>,
-    assembler: Assembler,
-    records: Vec<TickRecord>,
-    last_truth_tick: Option<u64>,
+/// What the flight hands out while it runs.
+#[derive(Debug, Clone, Copy)]
+pub enum RigOutput<'a> {
+    /// A finished tick.
+    Record(&'a TickRecord),
+    /// Something that happened (swap, fault, restart): for the Rerun `events` entity.
+    Event {
+        /// Simulated time, s.
+        sim_time_s: f64,
+        /// Tick.
+        tick: u64,
+        /// What happened.
+        text: &'a str,
+    },
 }
 
-impl Recorder {
-    fn drain_others(&mut self) -> Result<(), WireError> {
-        while let Some(m) = receive_next(&self.measurements)? {
-            self.assembler.on_measurement(&m);
-        }
-        while let Some(e) = receive_next(&self.estimates)? {
-            self.assembler.on_estimate(&e);
-        }
-        while let Some(c) = receive_next(&self.commands)? {
-            self.assembler.on_command(&c);
-        }
-        Ok(())
-    }
-
-    /// Takes in everything queued. Truth k+1 finishes record k, so the other samples are taken
-    /// in again after each truth: anything of tick k was sent before it.
-    fn drain(&mut self, on_record: &mut dyn FnMut(&TickRecord)) -> Result<(), WireError> {
-        self.drain_others()?;
-        while let Some(t) = receive_next(&self.truths)? {
-            self.drain_others()?;
-            self.last_truth_tick = Some(t.header.tick);
-            self.assembler.on_truth(&t);
-        }
-        let ready = self.assembler.take_ready();
-        self.emit(ready, on_record);
-        Ok(())
-    }
-
-    fn emit(&mut self, ready: Vec<TickRecord>, on_record: &mut dyn FnMut(&TickRecord)) {
-        for r in ready {
-            on_record(&r);
-            self.records.push(r);
-        }
-    }
-}
-
-struct Wakes {
-    plant: Notifier<Transport>,
-    estimator: Notifier<Transport>,
-    controller: Notifier<Transport>,
+pub(crate) struct Wakes {
+    pub(crate) plant: Notifier<Transport>,
+    pub(crate) estimator: Notifier<Transport>,
+    pub(crate) controller: Notifier<Transport>,
 }
 
 impl Wakes {
@@ -163,30 +150,15 @@ impl Wakes {
     }
 }
 
-fn node_args(role: &str, opts: &RigOptions, config_json: &str, spin: Duration) -> Vec<String> {
-    vec![
-        "node".into(),
-        role.into(),
-        "--run".into(),
-        opts.run.to_arg(),
-        "--token".into(),
-        opts.run_token.to_string(),
-        "--config".into(),
-        config_json.into(),
-        "--spin-us".into(),
-        spin.as_micros().to_string(),
-    ]
-}
-
-/// Flies the run: `on_record` sees every finished tick (for live streaming).
+/// Flies the run: `out` sees every finished tick and every event (for live streaming).
 ///
 /// # Errors
-/// [`RigError`] if the run cannot start; a node dying mid-run ends the run with
-/// [`RigOutcome::fatal`] set instead.
+/// [`RigError`] if the run cannot start; a node dying mid-run is handled per the restart
+/// policy, or ends the run with [`RigOutcome::fatal`] set.
 pub fn fly(
     setup: &Setup,
     opts: &RigOptions,
-    on_record: &mut dyn FnMut(&TickRecord),
+    out: &mut dyn FnMut(RigOutput<'_>),
 ) -> Result<RigOutcome, RigError> {
     let cfg = &setup.config;
     let config_json = serde_json::to_string(cfg)?;
@@ -200,11 +172,24 @@ pub fn fly(
     } else {
         REAL_TIME_PLANT_SPIN
     };
+    let first_launch = match &cfg.controller.command {
+        Some(cmd) => Launch::External(cmd.clone()),
+        None => Launch::Builtin(cfg.controller.kind),
+    };
+    let first_source = match &first_launch {
+        Launch::Builtin(kind) => setup
+            .design(*kind)
+            .map_or(Source::TrueState, |d| d.form.measurement),
+        // An external controller is assumed to use the true state (see README).
+        Launch::External(_) => Source::TrueState,
+    };
     let node = ports::create_node(&opts.run, "supervisor")?;
     let names = ServiceNames::new(&opts.run.run_id);
     let ticks = ports::publisher(&ports::open_pubsub::<Tick>(&node, &names)?)?;
+    let controls = ports::publisher(&ports::open_pubsub::<Control>(&node, &names)?)?;
+    let injector = ports::publisher(&ports::open_pubsub::<Command>(&node, &names)?)?;
     let buffer = RECORDER_SUBSCRIBER_BUFFER;
-    let mut recorder = Recorder {
+    let recorder = Recorder {
         measurements: ports::subscriber(
             &ports::open_pubsub::<Measurement>(&node, &names)?,
             buffer,
@@ -215,6 +200,8 @@ pub fn fly(
         assembler: Assembler::default(),
         records: Vec::with_capacity(cfg.ticks() as usize),
         last_truth_tick: None,
+        last_command: HashMap::new(),
+        run_token: opts.run_token,
     };
     let waiter = Waiter::new(
         ports::listener(&ports::open_wake_event(&node, &names, Role::Supervisor)?)?,
@@ -228,51 +215,66 @@ pub fn fly(
         estimator: wake(Role::Estimator)?,
         controller: wake(Role::Controller)?,
     };
+    let server = match SwapServer::open(&node, &names) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            eprintln!("warning: no live swap for this run: {e}");
+            None
+        }
+    };
+    let _registration = crate::registry::Registration::new(opts.run.run_id.as_str());
 
-    let mut children: Vec<(Role, NodeProcess)> = Vec::new();
-    let mut controller_args = node_args("controller", opts, &config_json, spin);
-    controller_args.extend([
-        "--kind".into(),
-        cfg.controller.kind.name().into(),
-        "--id".into(),
-        "1".into(),
-    ]);
-    for (role, name, args) in [
-        (
-            Role::Plant,
-            "plant",
-            node_args("plant", opts, &config_json, plant_spin),
-        ),
-        (
-            Role::Estimator,
-            "estimator",
-            node_args("estimator", opts, &config_json, spin),
-        ),
-        (Role::Controller, "controller-1", controller_args),
-    ] {
-        let child = children::spawn(&opts.exe, name, &args).map_err(|source| RigError::Spawn {
+    let spawn = |name: &str, args: &[String]| {
+        children::spawn(&opts.exe, name, args).map_err(|source| RigError::Spawn {
             name: name.into(),
             source,
-        })?;
-        children.push((role, child));
-    }
+        })
+    };
+    let plant = spawn("plant", &node_args("plant", opts, &config_json, plant_spin))?;
+    let estimator = spawn(
+        "estimator",
+        &node_args("estimator", opts, &config_json, spin),
+    )?;
+    let controller = spawn_controller(&first_launch, 1, false, opts, &config_json, spin)?;
+    let mut crew = Crew::new(
+        plant,
+        estimator,
+        ActiveController {
+            id: 1,
+            launch: first_launch,
+            source: first_source,
+            process: Some(controller),
+        },
+    );
 
     // Tick 0 only when every node has its ports open.
     let started = Instant::now();
     let mut ready: HashSet<EventId> = HashSet::new();
-    let wanted: Vec<EventId> = children.iter().map(|(r, _)| r.ready_event_id()).collect();
+    let wanted: Vec<(Role, EventId)> = [Role::Plant, Role::Estimator, Role::Controller]
+        .into_iter()
+        .map(|r| (r, r.ready_event_id()))
+        .collect();
     let mut died: Vec<String> = Vec::new();
     while ready.len() < wanted.len() && started.elapsed() < READY_TIMEOUT && died.is_empty() {
         waiter.wait_events(
             Duration::from_millis(50),
             |ids: &[EventId]| -> Result<bool, WireError> {
-                ready.extend(ids.iter().filter(|id| wanted.contains(id)));
+                ready.extend(ids.iter().filter(|id| wanted.iter().any(|(_, w)| w == *id)));
                 Ok(ready.len() == wanted.len())
             },
         )?;
-        for (_, c) in children.iter_mut() {
-            if let Some(status) = c.exited() {
-                died.push(format!("{} exited ({status})", c.name));
+        for p in [
+            crew.plant.as_mut(),
+            crew.estimator.as_mut(),
+            crew.active.process.as_mut(),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            if let Some(status) = p.exited() {
+                std::thread::sleep(Duration::from_millis(20));
+                let why = p.last_error().map(|e| format!(": {e}")).unwrap_or_default();
+                died.push(format!("{} exited ({status}){why}", p.name));
             }
         }
         if ports::termination_requested(&node) {
@@ -280,13 +282,14 @@ pub fn fly(
         }
     }
     if ready.len() < wanted.len() {
-        let missing: Vec<String> = children
+        let missing: Vec<String> = wanted
             .iter()
-            .filter(|(r, _)| !ready.contains(&r.ready_event_id()))
-            .map(|(_, c)| c.name.clone())
+            .filter(|(_, id)| !ready.contains(id))
+            .map(|(r, _)| r.as_str().to_owned())
             .chain(died)
             .collect();
-        let _ = finish_children(children);
+        let _ = crew.finish();
+        drop(server);
         drop(node);
         let _ = opts.run.close_domain();
         return Err(RigError::NotReady {
@@ -295,14 +298,34 @@ pub fn fly(
         });
     }
 
+    let mut f = Flight {
+        setup,
+        opts,
+        config_json,
+        spin,
+        controls,
+        injector,
+        recorder,
+        waiter,
+        wakes,
+        crew,
+        server,
+        queue: VecDeque::new(),
+        swap: None,
+        swaps: Vec::new(),
+        restarts: 0,
+        attempts: HashMap::new(),
+        due: Vec::new(),
+        fatal: None,
+        ready_seen: ready,
+        lockstep_timeouts: 0,
+    };
     let mut noise = setup.noise_source();
     let mut target = TargetPath::default();
     let n_ticks = cfg.ticks();
     let clock = clock::Clock::start(cfg.ts_s, Duration::from_millis(20));
     let flags = if opts.lockstep { TICK_FLAG_LOCKSTEP } else { 0 };
     let mut interrupted = false;
-    let mut fatal = None;
-    let mut lockstep_timeouts = 0;
     let mut progress = crate::progress::Progress::new(opts.progress, n_ticks);
     let t_start = Instant::now();
     let mut last_sent: Option<u64> = None;
@@ -311,101 +334,112 @@ pub fn fly(
             interrupted = true;
             break;
         }
-        // A node that died is noticed within 10 ticks (waitpid without blocking).
-        let died = if k % 10 == 0 {
-            children.iter_mut().find_map(|(_, c)| {
-                c.exited()
-                    .map(|s| format!("node {} died at tick {k} ({s})", c.name))
-            })
-        } else {
-            None
-        };
-        if let Some(msg) = died {
-            fatal = Some(msg);
-            break;
-        }
         let t = k as f64 * cfg.ts_s;
         let reference = cfg.reference.at(t);
         let tn = noise.draw();
-        let mut tick = Tick::new(SampleHeader::new(k, t, opts.run_token), 1);
+        let jitter_us = if opts.lockstep {
+            0.0
+        } else {
+            let late = clock.wait_for(k);
+            f.recorder.drain(out)?;
+            if let Some(prev) = k.checked_sub(1) {
+                f.judge_shadow(prev);
+            }
+            late
+        };
+        // A node that died is noticed here, within one tick (waitpid without blocking).
+        f.handle_deaths(k, out);
+        if f.fatal.is_none() {
+            f.kill_faults(k, out);
+        }
+        if f.fatal.is_some() {
+            break;
+        }
+        f.start_restarts(k, out)?;
+        f.swap_step(k, out)?;
+        f.crew.reap_retired();
+        let mut tick = Tick::new(SampleHeader::new(k, t, opts.run_token), f.crew.active.id);
+        tick.shadow_controller_id = f.shadow_id();
         tick.reference_body_ftps = reference;
         tick.measurement_noise_ftps = tn.v_ftps;
         let n_w = tn.w.len().min(wire::MAX_STATES);
         tick.process_noise[..n_w].copy_from_slice(&tn.w[..n_w]);
         tick.process_noise_len = n_w as u32;
-        tick.flags = flags;
-        let jitter_us = if opts.lockstep {
-            0.0
-        } else {
-            let late = clock.wait_for(k);
-            recorder.drain(on_record)?;
-            late
-        };
+        tick.flags = flags | faults::tick_flags(&cfg.faults, k, cfg.ts_s);
         tick.header.stamp();
         send(&ticks, tick)?;
-        wakes.all(Topic::Tick)?;
+        f.wakes.all(Topic::Tick)?;
+        f.inject_nan(k)?;
         last_sent = Some(k);
-        recorder
+        f.recorder
             .assembler
             .on_tick(&tick, target.position_world_ft(), jitter_us);
         target.advance(reference, cfg.ts_s);
-        let applied = EventId::new(APPLIED_EVENT);
         if opts.lockstep {
-            // Tick k is done when its command is applied and its estimate is in: the estimate
-            // may be off the critical path (LQI), but a lockstep record must be complete.
-            let mut was_applied = false;
-            let done = waiter.wait_events(
-                LOCKSTEP_TICK_TIMEOUT,
-                |ids: &[EventId]| -> Result<bool, WireError> {
-                    recorder.drain(on_record)?;
-                    was_applied |= ids.contains(&applied);
-                    Ok(was_applied && recorder.assembler.newest_estimate().is_some_and(|t| t >= k))
-                },
-            )?;
-            lockstep_timeouts += u64::from(!done);
+            f.wait_lockstep(k, tick.drops_measurement(), out)?;
+            f.judge_shadow(k);
         } else {
             // Take in what arrived; the clock sleeps (precisely) until the next deadline. An
             // event wait is not used here: its timeout has the kernel's tick granularity.
-            recorder.drain(on_record)?;
+            f.recorder.drain(out)?;
         }
-        progress.update(k, recorder.records.last(), &recorder.records);
+        progress.update(k, f.recorder.records.last(), &f.recorder.records);
     }
     let wall_time_s = t_start.elapsed().as_secs_f64();
     progress.finish();
+    let end_tick = last_sent.map_or(0, |t| t + 1);
+    if !opts.lockstep && !interrupted && last_sent.is_some() {
+        // The last tick's command has until the next deadline, like every other tick's: a stop
+        // order sent earlier would make the plant hold it (a false deadline miss).
+        clock.wait_for(end_tick);
+        f.recorder.drain(out)?;
+    }
+    f.end_swaps(end_tick, out);
 
     // Stop order: the plant answers with the Truth that finishes the last record.
-    let mut stop = Tick::new(
-        SampleHeader::new(last_sent.map_or(0, |t| t + 1), 0.0, opts.run_token),
-        1,
-    );
+    let mut stop = Tick::new(SampleHeader::new(end_tick, 0.0, opts.run_token), 1);
     stop.flags = TICK_FLAG_STOP | flags;
     send(&ticks, stop)?;
-    wakes.all(Topic::Tick)?;
+    f.wakes.all(Topic::Tick)?;
     let wanted_final = stop.header.tick;
     let stop_started = Instant::now();
-    while stop_started.elapsed() < EXIT_GRACE && fatal.is_none() {
-        let done = waiter.wait_events(
+    while stop_started.elapsed() < EXIT_GRACE && f.crew.plant.is_some() {
+        let rec = &mut f.recorder;
+        let done = f.waiter.wait_events(
             Duration::from_millis(50),
             |_: &[EventId]| -> Result<bool, WireError> {
-                recorder.drain(on_record)?;
-                Ok(recorder.last_truth_tick.is_some_and(|t| t >= wanted_final))
+                rec.drain(out)?;
+                Ok(rec.last_truth_tick.is_some_and(|t| t >= wanted_final))
             },
         )?;
         if done {
             break;
         }
     }
-    let node_exits = finish_children(children);
+    let Flight {
+        mut recorder,
+        crew,
+        mut swaps,
+        restarts,
+        fatal,
+        lockstep_timeouts,
+        server,
+        waiter,
+        wakes,
+        controls,
+        injector,
+        ..
+    } = f;
+    let final_controller = crew.active.launch.label();
+    let node_exits = crew.finish();
     // The nodes are gone: take in what is still queued, then whatever never completed.
-    recorder.drain(on_record)?;
+    recorder.drain(out)?;
     let rest = recorder.assembler.flush();
-    recorder.emit(rest, on_record);
+    recorder.emit(rest, out);
     let incomplete = recorder.assembler.incomplete;
     let records = std::mem::take(&mut recorder.records);
-    drop(recorder);
-    drop(ticks);
-    drop(wakes);
-    drop(waiter);
+    Flight::swap_jumps(&mut swaps, &records);
+    drop((recorder, ticks, controls, injector, wakes, waiter, server));
     drop(node);
     let cleaned_nodes = opts.run.cleanup_dead_nodes().unwrap_or(0);
     if let Err(e) = opts.run.close_domain() {
@@ -420,12 +454,8 @@ pub fn fly(
         lockstep_timeouts,
         wall_time_s,
         cleaned_nodes,
+        swaps,
+        restarts,
+        final_controller,
     })
-}
-
-fn finish_children(children: Vec<(Role, NodeProcess)>) -> Vec<NodeExit> {
-    children
-        .into_iter()
-        .map(|(_, c)| c.reap(EXIT_GRACE))
-        .collect()
 }

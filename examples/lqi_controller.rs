@@ -1,0 +1,194 @@
+//! An external controller for helirig that uses only the `wire` crate: it reads a design from
+//! `helirig design --controller lqi --json` output and runs its runtime form
+//! (x_c ← A_c x_c + B_c e, u = sat(C_c x_c + D_c e), e = [r; x]) on the true state.
+//!
+//! Build: `cargo build --release --example lqi_controller`. Use it from a scenario:
+//! ```toml
+//! [controller]
+//! command = ["target/release/examples/lqi_controller", "--gains", "lqi.json"]
+//! ```
+//! The supervisor appends `--run ID --token T --id N`. See README, "Writing your own controller".
+
+use std::process::ExitCode;
+use std::time::Duration;
+use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
+use wire::{
+    Command, Control, ControlKind, Endpoint, N_INPUTS, Role, RunConfig, SampleHeader, Tick, Topic,
+    Truth,
+};
+
+/// The plant's input limit, rad (±30°).
+const LIMIT_RAD: f64 = std::f64::consts::PI / 6.0;
+
+type Matrix = Vec<Vec<f64>>;
+
+struct Args {
+    gains: String,
+    run: String,
+    token: u64,
+    id: u32,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut it = std::env::args().skip(1);
+    let (mut gains, mut run, mut token, mut id) = (None, None, None, None);
+    while let Some(a) = it.next() {
+        let mut value = || it.next().ok_or(format!("{a} needs a value"));
+        match a.as_str() {
+            "--gains" => gains = Some(value()?),
+            "--run" => run = Some(value()?),
+            "--token" => token = Some(value()?.parse::<u64>().map_err(|e| e.to_string())?),
+            "--id" => id = Some(value()?.parse::<u32>().map_err(|e| e.to_string())?),
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    Ok(Args {
+        gains: gains.ok_or("--gains FILE is required")?,
+        run: run.ok_or("--run is required")?,
+        token: token.ok_or("--token is required")?,
+        id: id.ok_or("--id is required")?,
+    })
+}
+
+fn matrix(v: &serde_json::Value, name: &str) -> Result<Matrix, String> {
+    v["controller"][name]
+        .as_array()
+        .ok_or(format!("controller.{name} missing"))?
+        .iter()
+        .map(|row| {
+            row.as_array()
+                .ok_or(format!("controller.{name}: not a matrix"))?
+                .iter()
+                .map(|x| x.as_f64().ok_or(format!("controller.{name}: not a number")))
+                .collect()
+        })
+        .collect()
+}
+
+fn mul(m: &Matrix, v: &[f64]) -> Vec<f64> {
+    m.iter()
+        .map(|row| row.iter().zip(v).map(|(a, b)| a * b).sum())
+        .collect()
+}
+
+struct Law {
+    ac: Matrix,
+    bc: Matrix,
+    cc: Matrix,
+    dc: Matrix,
+    x: Vec<f64>,
+}
+
+impl Law {
+    /// One step: returns u (limited) and the demand before the limit.
+    fn step(&mut self, e: &[f64]) -> ([f64; N_INPUTS], [f64; N_INPUTS]) {
+        let (cx, de) = (mul(&self.cc, &self.x), mul(&self.dc, e));
+        let mut u = [0.0; N_INPUTS];
+        let mut demand = [0.0; N_INPUTS];
+        for i in 0..N_INPUTS {
+            demand[i] = cx.get(i).copied().unwrap_or(0.0) + de.get(i).copied().unwrap_or(0.0);
+            u[i] = demand[i].clamp(-LIMIT_RAD, LIMIT_RAD);
+        }
+        // Anti-windup: the LQI's states are all integrators; hold them while saturated.
+        if demand.iter().all(|d| d.abs() <= LIMIT_RAD) {
+            let (ax, be) = (mul(&self.ac, &self.x), mul(&self.bc, e));
+            self.x = ax.iter().zip(&be).map(|(a, b)| a + b).collect();
+        }
+        (u, demand)
+    }
+}
+
+fn fly(args: &Args) -> Result<(), String> {
+    let text = std::fs::read_to_string(&args.gains).map_err(|e| format!("{}: {e}", args.gains))?;
+    let design: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+    let ac = matrix(&design, "ac")?;
+    let mut law = Law {
+        x: vec![0.0; ac.len()],
+        ac,
+        bc: matrix(&design, "bc")?,
+        cc: matrix(&design, "cc")?,
+        dc: matrix(&design, "dc")?,
+    };
+    let run: RunConfig = args.run.parse().map_err(|e| format!("{e}"))?;
+    let name = format!("controller-{}", args.id);
+    let ep =
+        Endpoint::open(&run, Role::Controller, &name, Duration::ZERO).map_err(|e| e.to_string())?;
+    let err = |e: wire::WireError| e.to_string();
+    let ticks = ep.subscriber::<Tick>(NODE_SUBSCRIBER_BUFFER).map_err(err)?;
+    let truths = ep
+        .subscriber::<Truth>(NODE_SUBSCRIBER_BUFFER)
+        .map_err(err)?;
+    let controls = ep
+        .subscriber::<Control>(NODE_SUBSCRIBER_BUFFER)
+        .map_err(err)?;
+    let commands = ep.publisher::<Command>().map_err(err)?;
+    let wake_plant = ep.wake_notifier(Role::Plant).map_err(err)?;
+    let wake_supervisor = ep.wake_notifier(Role::Supervisor).map_err(err)?;
+    ep.announce_ready().map_err(err)?;
+    let mut reference: Option<Tick> = None;
+    let mut truth: Option<Truth> = None;
+    let mut last: Option<u64> = None;
+    loop {
+        let mut stop = false;
+        ep.wait(
+            Duration::from_millis(50),
+            || -> Result<bool, wire::WireError> {
+                while let Some(c) = receive_next(&controls)? {
+                    let mine = c.controller_id == args.id || c.controller_id == 0;
+                    stop |= mine
+                        && c.header.run_token == args.token
+                        && c.kind() == Some(ControlKind::Stop);
+                }
+                while let Some(t) = receive_next(&ticks)? {
+                    if t.header.run_token == args.token && t.is_finite() {
+                        stop |= t.is_stop();
+                        reference = Some(t);
+                    }
+                }
+                while let Some(x) = receive_next(&truths)? {
+                    if x.header.run_token == args.token && x.is_finite() {
+                        truth = Some(x);
+                    }
+                }
+                if stop {
+                    return Ok(true);
+                }
+                // Command k once Tick k and Truth k are both in.
+                let (Some(t), Some(x)) = (reference, truth) else {
+                    return Ok(false);
+                };
+                let k = t.header.tick;
+                if x.header.tick != k || last.is_some_and(|l| l >= k) {
+                    return Ok(false);
+                }
+                let e: Vec<f64> = t.reference_body_ftps.iter().chain(x.x()).copied().collect();
+                let (u, demand) = law.step(&e);
+                let mut c = Command::new(
+                    SampleHeader::new(k, t.header.sim_time_s, args.token),
+                    args.id,
+                    u,
+                );
+                c.demand_rad = demand;
+                send(&commands, c)?;
+                notify(&wake_plant, Topic::Command)?;
+                notify(&wake_supervisor, Topic::Command)?;
+                last = Some(k);
+                Ok(true)
+            },
+        )
+        .map_err(err)?;
+        if stop || ep.exit_reason().is_some() {
+            return Ok(());
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match parse_args().and_then(|a| fly(&a)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: lqi_controller: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,189 @@
+//! The node processes of a flight and how each is started: the plant, the estimator, the
+//! active controller (built in, or an external program), and controllers being retired after a
+//! swap. Every exit is kept as a [`NodeExit`] for the summary.
+
+use super::children::{self, NodeExit, NodeProcess};
+use super::{EXIT_GRACE, RigError, RigOptions};
+use controller::Kind;
+use controller::runtime::Measurement as Source;
+use std::time::Duration;
+
+/// How a controller process is started.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Launch {
+    /// `helirig node controller --kind K`.
+    Builtin(Kind),
+    /// An external program speaking the wire protocol (`[controller] command`).
+    External(Vec<String>),
+}
+
+impl Launch {
+    /// The name shown in summaries and events (`lqi`, …, `external`).
+    pub fn label(&self) -> String {
+        match self {
+            Launch::Builtin(k) => k.name().to_owned(),
+            Launch::External(_) => "external".to_owned(),
+        }
+    }
+}
+
+/// The controller whose id the ticks name as active.
+#[derive(Debug)]
+pub struct ActiveController {
+    /// Wire id.
+    pub id: u32,
+    /// How it is started (a restart starts it the same way, with the same id).
+    pub launch: Launch,
+    /// What it measures (decides what a lockstep tick waits for during a measurement drop).
+    pub source: Source,
+    /// The process; `None` while it is dead and not yet restarted.
+    pub process: Option<NodeProcess>,
+}
+
+/// The processes of a flight.
+#[derive(Debug)]
+pub struct Crew {
+    /// The plant.
+    pub plant: Option<NodeProcess>,
+    /// The estimator (`None` while dead).
+    pub estimator: Option<NodeProcess>,
+    /// The active controller.
+    pub active: ActiveController,
+    /// Controllers told to stop after a swap, until they have exited.
+    pub retiring: Vec<(u32, NodeProcess)>,
+    /// Every node process that has ended.
+    pub exits: Vec<NodeExit>,
+    next_id: u32,
+}
+
+/// The node arguments every `helirig node` process gets.
+pub fn node_args(role: &str, opts: &RigOptions, config_json: &str, spin: Duration) -> Vec<String> {
+    vec![
+        "node".into(),
+        role.into(),
+        "--run".into(),
+        opts.run.to_arg(),
+        "--token".into(),
+        opts.run_token.to_string(),
+        "--config".into(),
+        config_json.into(),
+        "--spin-us".into(),
+        spin.as_micros().to_string(),
+    ]
+}
+
+/// Starts a controller process with wire id `id`; `bumpless` turns on bumpless tracking
+/// (a controller that takes over a running loop).
+///
+/// # Errors
+/// [`RigError::Spawn`].
+pub fn spawn_controller(
+    launch: &Launch,
+    id: u32,
+    bumpless: bool,
+    opts: &RigOptions,
+    config_json: &str,
+    spin: Duration,
+) -> Result<NodeProcess, RigError> {
+    let name = format!("controller-{id}");
+    let spawned = match launch {
+        Launch::Builtin(kind) => {
+            let mut args = node_args("controller", opts, config_json, spin);
+            args.extend([
+                "--kind".into(),
+                kind.name().into(),
+                "--id".into(),
+                id.to_string(),
+            ]);
+            if bumpless {
+                args.push("--bumpless".into());
+            }
+            children::spawn(&opts.exe, &name, &args)
+        }
+        Launch::External(cmd) => {
+            let (program, rest) = cmd.split_first().ok_or_else(|| RigError::Spawn {
+                name: name.clone(),
+                source: std::io::Error::other("empty controller command"),
+            })?;
+            let mut args: Vec<String> = rest.to_vec();
+            args.extend([
+                "--run".into(),
+                opts.run.to_arg(),
+                "--token".into(),
+                opts.run_token.to_string(),
+                "--id".into(),
+                id.to_string(),
+            ]);
+            children::spawn(std::path::Path::new(program), &name, &args)
+        }
+    };
+    spawned.map_err(|source| RigError::Spawn { name, source })
+}
+
+impl Crew {
+    /// A crew whose first controller has id 1.
+    pub fn new(plant: NodeProcess, estimator: NodeProcess, active: ActiveController) -> Self {
+        Self {
+            plant: Some(plant),
+            estimator: Some(estimator),
+            active,
+            retiring: Vec::new(),
+            exits: Vec::new(),
+            next_id: 2,
+        }
+    }
+
+    /// A fresh controller id.
+    pub fn new_id(&mut self) -> u32 {
+        let id = self.next_id;
+        self.next_id += 1;
+        id
+    }
+
+    /// The second legitimate controller id for the next tick: a retiring controller's.
+    pub fn retiring_id(&self) -> u32 {
+        self.retiring.first().map_or(0, |(id, _)| *id)
+    }
+
+    /// Reaps retiring controllers that have exited.
+    pub fn reap_retired(&mut self) {
+        let mut i = 0;
+        while i < self.retiring.len() {
+            if self.retiring[i].1.exited().is_some() {
+                let (_, p) = self.retiring.remove(i);
+                self.exits.push(p.reap(EXIT_GRACE));
+            } else {
+                i += 1;
+            }
+        }
+    }
+
+    /// Whether a running process of the loop (plant, estimator, active controller) has exited.
+    pub fn any_exited(&mut self) -> bool {
+        let mut dead = false;
+        for p in [
+            self.plant.as_mut(),
+            self.estimator.as_mut(),
+            self.active.process.as_mut(),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            dead |= p.exited().is_some();
+        }
+        dead
+    }
+
+    /// Stops and reaps every process left.
+    pub fn finish(mut self) -> Vec<NodeExit> {
+        let mut rest: Vec<NodeProcess> = Vec::new();
+        rest.extend(self.plant.take());
+        rest.extend(self.estimator.take());
+        rest.extend(self.active.process.take());
+        rest.extend(self.retiring.drain(..).map(|(_, p)| p));
+        for p in rest {
+            self.exits.push(p.reap(EXIT_GRACE));
+        }
+        self.exits
+    }
+}

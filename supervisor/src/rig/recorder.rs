@@ -1,0 +1,77 @@
+//! The supervisor's recording side of a run: it subscribes to every sample, hands them to the
+//! [`Assembler`], and remembers each controller's newest command (the swap logic checks the
+//! shadow controller's commands with it).
+
+use super::RigOutput;
+use super::assemble::Assembler;
+use crate::record::TickRecord;
+use iceoryx2::port::subscriber::Subscriber;
+use std::collections::HashMap;
+use wire::ports::{Transport, receive_next};
+use wire::{Command, Estimate, Measurement, Truth, WireError};
+
+/// The recording subscribers and what they collected.
+pub(crate) struct Recorder {
+    pub(crate) measurements: Subscriber<Transport, Measurement, ()>,
+    pub(crate) truths: Subscriber<Transport, Truth, ()>,
+    pub(crate) estimates: Subscriber<Transport, Estimate, ()>,
+    pub(crate) commands: Subscriber<Transport, Command, ()>,
+    pub(crate) assembler: Assembler,
+    pub(crate) records: Vec<TickRecord>,
+    pub(crate) last_truth_tick: Option<u64>,
+    /// Newest command per controller id (run token checked).
+    pub(crate) last_command: HashMap<u32, Command>,
+    pub(crate) run_token: u64,
+}
+
+impl Recorder {
+    fn drain_others(&mut self) -> Result<(), WireError> {
+        while let Some(m) = receive_next(&self.measurements)? {
+            self.assembler.on_measurement(&m);
+        }
+        while let Some(e) = receive_next(&self.estimates)? {
+            self.assembler.on_estimate(&e);
+        }
+        while let Some(c) = receive_next(&self.commands)? {
+            if c.header.run_token == self.run_token {
+                let newer = self
+                    .last_command
+                    .get(&c.controller_id)
+                    .is_none_or(|old| old.header.tick <= c.header.tick);
+                if newer {
+                    self.last_command.insert(c.controller_id, c);
+                }
+            }
+            self.assembler.on_command(&c);
+        }
+        Ok(())
+    }
+
+    /// Takes in everything queued. Truth k+1 finishes record k, so the other samples are taken
+    /// in again after each truth: anything of tick k was sent before it.
+    pub(crate) fn drain(&mut self, out: &mut dyn FnMut(RigOutput<'_>)) -> Result<(), WireError> {
+        self.drain_others()?;
+        while let Some(t) = receive_next(&self.truths)? {
+            self.drain_others()?;
+            self.last_truth_tick = Some(t.header.tick);
+            self.assembler.on_truth(&t);
+        }
+        let ready = self.assembler.take_ready();
+        self.emit(ready, out);
+        Ok(())
+    }
+
+    pub(crate) fn emit(&mut self, ready: Vec<TickRecord>, out: &mut dyn FnMut(RigOutput<'_>)) {
+        for r in ready {
+            out(RigOutput::Record(&r));
+            self.records.push(r);
+        }
+    }
+
+    /// Whether controller `id` has sent a command for tick `k`.
+    pub(crate) fn has_command(&self, id: u32, k: u64) -> bool {
+        self.last_command
+            .get(&id)
+            .is_some_and(|c| c.header.tick >= k)
+    }
+}

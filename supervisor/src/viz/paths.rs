@@ -1,0 +1,96 @@
+//! The Rerun entity paths and timelines of a helirig recording (DESIGN.md, "Rerun (contract:
+//! entity paths)"). Everything that names a path goes through this module.
+
+/// Timeline of simulated time, seconds (a duration timeline).
+pub const SIM_TIME: &str = "sim_time";
+/// Timeline of the tick index k.
+pub const TICK: &str = "tick";
+
+/// The 3-D world (north, east, down, ft).
+pub const WORLD: &str = "world";
+/// The target path: the reference integrated at zero attitude.
+pub const REFERENCE_PATH: &str = "world/reference/path";
+/// The flown path.
+pub const VEHICLE_PATH: &str = "world/vehicle/path";
+/// The vehicle's current position.
+pub const VEHICLE: &str = "world/vehicle";
+/// Run events: start, swap, fault, restart, stop.
+pub const EVENTS: &str = "events";
+
+/// Velocity axes, in [`crate::record::TickRecord`] order.
+pub const AXES: [&str; 3] = ["u", "v", "w"];
+/// What is plotted per velocity axis.
+pub const VELOCITY_SERIES: [&str; 4] = ["reference", "true", "measured", "estimate"];
+/// Inputs, in the order of the plant's input vector.
+pub const INPUTS: [&str; 4] = ["lat", "lon", "ped", "col"];
+/// Timing series.
+pub const TIMING: [&str; 3] = ["loop_latency_us", "tick_jitter_us", "deadline_misses"];
+
+/// The input limit drawn beside each input, degrees.
+pub const INPUT_LIMIT_DEG: f64 = 30.0;
+
+/// `velocity/{axis}/{series}`.
+pub fn velocity(axis: &str, series: &str) -> String {
+    format!("velocity/{axis}/{series}")
+}
+
+/// `control/{input}`: the applied input, degrees.
+pub fn control(input: &str) -> String {
+    format!("control/{input}")
+}
+
+/// `control/{input}/limit_hi` or `…/limit_lo`: the ±30° limit as a constant series.
+pub fn control_limit(input: &str, hi: bool) -> String {
+    format!("control/{input}/limit_{}", if hi { "hi" } else { "lo" })
+}
+
+/// `estimator/error/{axis}`: estimate − true, ft/s.
+pub fn estimator_error(axis: &str) -> String {
+    format!("estimator/error/{axis}")
+}
+
+/// `timing/{series}`.
+pub fn timing(series: &str) -> String {
+    format!("timing/{series}")
+}
+
+/// Every time-series path, with one row per tick.
+pub fn per_tick_series() -> Vec<String> {
+    let mut v = Vec::new();
+    for a in AXES {
+        for s in VELOCITY_SERIES {
+            v.push(velocity(a, s));
+        }
+    }
+    for i in INPUTS {
+        v.push(control(i));
+        v.push(control_limit(i, true));
+        v.push(control_limit(i, false));
+    }
+    v.extend(AXES.iter().map(|a| estimator_error(a)));
+    v.extend(TIMING.iter().map(|t| timing(t)));
+    v
+}
+
+/// Every path of the contract.
+pub fn all() -> Vec<String> {
+    let mut v: Vec<String> = [REFERENCE_PATH, VEHICLE_PATH, VEHICLE, EVENTS]
+        .iter()
+        .map(|s| (*s).to_owned())
+        .collect();
+    v.extend(per_tick_series());
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_contract_has_every_path_once() {
+        let all = super::all();
+        assert_eq!(all.len(), 4 + 12 + 12 + 3 + 3);
+        let set: std::collections::BTreeSet<_> = all.iter().collect();
+        assert_eq!(set.len(), all.len());
+        assert!(all.contains(&"control/lat/limit_hi".to_owned()));
+        assert!(all.contains(&"velocity/w/estimate".to_owned()));
+    }
+}
