@@ -131,9 +131,9 @@ fn scheduled_swaps_in_real_time_lose_no_tick() {
             "4:lqgi",
         ],
     );
-    // Real time on a loaded machine may lose a record anywhere (a late process); what the swap
-    // guarantees is checked at the flips: both ticks recorded, the new id applied, not held.
-    assert!(s["ticks"].as_u64().expect("ticks") >= 590, "{s}");
+    // Every tick is recorded; what the swap guarantees beyond that is checked at the flips:
+    // both ticks recorded, the new id applied, not held (elsewhere a loaded machine may miss).
+    assert_eq!(s["ticks"], 600, "{s}");
     let j = jumps(&s);
     assert_eq!(j.len(), 2);
     for (w, id) in s["swaps"].as_array().expect("swaps").iter().zip([2u32, 3]) {
@@ -234,7 +234,7 @@ fn helirig_swap_from_a_second_process_changes_the_active_controller() {
     assert!(status.success());
     let s = summary(&sum);
     assert_eq!(s["controller"], "hinf");
-    assert!(s["ticks"].as_u64().expect("ticks") >= 790, "{s}");
+    assert_eq!(s["ticks"], 800, "{s}");
     assert_eq!(s["swaps"][0]["ok"], true);
     assert_no_stale_resources(&remote_id);
     assert!(
