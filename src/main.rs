@@ -217,8 +217,8 @@ fn main() -> ExitCode {
             eprintln!("error: {err:#}");
             // A bad file or flag is the user's to fix: exit 2, as clap does for bad flags.
             let usage = err.chain().any(|e| {
-                e.is::<plant::ModelFileError>()
-                    || e.is::<supervisor::ScenarioError>()
+                // Model and scenario files share one error type.
+                e.is::<plant::source::ConfigFileError>()
                     || e.is::<UsageError>()
                     || e.downcast_ref::<supervisor::SetupError>()
                         .is_some_and(|s| s.is_user_error())

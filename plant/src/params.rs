@@ -1,7 +1,7 @@
 //! The model parameter file: the R-50 stability derivatives, time constants and trim, read with
 //! serde from TOML (`deny_unknown_fields`) and validated with the line of every value kept.
 
-use crate::source::{ModelFileError, line_column, toml_error_location, toml_error_message};
+use crate::source::ModelFileError;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -190,27 +190,15 @@ impl ModelParams {
     /// [`ModelFileError::Invalid`] for non-finite values, non-positive time constants or gravity,
     /// and a `[hover_coupling]` table that does not match `structure`.
     pub fn parse(text: &str, path: &str) -> Result<Self, ModelFileError> {
-        let params: Self = toml::from_str(text).map_err(|e| {
-            let (line, column, key) = toml_error_location(text, &e);
-            ModelFileError::Parse {
-                path: path.to_owned(),
-                line,
-                column,
-                message: toml_error_message(&e, key.as_deref()),
-            }
-        })?;
+        let params: Self =
+            toml::from_str(text).map_err(|e| ModelFileError::toml(text, path, &e))?;
         params.validate(text, path)?;
         Ok(params)
     }
 
     fn validate(&self, text: &str, path: &str) -> Result<(), ModelFileError> {
         let invalid = |field: String, span: std::ops::Range<usize>, message: String| {
-            ModelFileError::Invalid {
-                path: path.to_owned(),
-                line: line_column(text, span.start).0,
-                field,
-                message,
-            }
+            ModelFileError::invalid(text, path, field, span.start, message)
         };
         let mut tables: Vec<(&str, Fields<'_>)> = vec![
             ("", vec![("gravity_ftps2", &self.gravity_ftps2)]),

@@ -2,7 +2,6 @@
 //! binary) or a user's path, with errors that name the file, line and field.
 
 use crate::params::ModelParams;
-use std::path::Path;
 
 /// The model files shipped in `models/`, built into the binary so a name works from anywhere.
 pub const SHIPPED: [(&str, &str); 2] = [
@@ -13,13 +12,15 @@ pub const SHIPPED: [(&str, &str); 2] = [
 /// The model flown when none is named: the paper flies the cruise model.
 pub const DEFAULT_MODEL: &str = "r50-cruise";
 
-/// A model file that could not be used. Every variant names the file; parse and validation
-/// errors also name the line and the field.
+/// A configuration file (model or scenario) that could not be used. Every variant names the
+/// file; parse and validation errors also name the line and the field.
 #[derive(Debug, thiserror::Error)]
-pub enum ModelFileError {
+pub enum ConfigFileError {
     /// The file could not be read.
-    #[error("{path}: cannot read model file")]
+    #[error("{path}: cannot read {kind} file")]
     Io {
+        /// What the file is (`"model"`, `"scenario"`).
+        kind: &'static str,
         /// The path as given.
         path: String,
         /// The I/O error.
@@ -37,7 +38,7 @@ pub enum ModelFileError {
         /// What the parser said.
         message: String,
     },
-    /// A value that parses but is not allowed (non-finite, τ ≤ 0, inconsistent structure).
+    /// A value that parses but is not allowed (non-finite, τ ≤ 0, inconsistent structure, …).
     #[error("{path}:{line}: field `{field}`: {message}")]
     Invalid {
         /// The file.
@@ -51,6 +52,50 @@ pub enum ModelFileError {
     },
 }
 
+/// A model file that could not be used.
+pub type ModelFileError = ConfigFileError;
+
+impl ConfigFileError {
+    /// The TOML parser's error in `text` (read from `path`), located and with its field named.
+    pub fn toml(text: &str, path: &str, err: &toml::de::Error) -> Self {
+        let (line, column, key) = toml_error_location(text, err);
+        Self::Parse {
+            path: path.to_owned(),
+            line,
+            column,
+            message: toml_error_message(err, key.as_deref()),
+        }
+    }
+
+    /// A refused value of `field`, whose text starts at byte `offset` of `text`.
+    pub fn invalid(
+        text: &str,
+        path: &str,
+        field: impl Into<String>,
+        offset: usize,
+        message: String,
+    ) -> Self {
+        Self::Invalid {
+            path: path.to_owned(),
+            line: line_column(text, offset).0,
+            field: field.into(),
+            message,
+        }
+    }
+
+    /// Reads `path`, a `kind` file.
+    ///
+    /// # Errors
+    /// [`ConfigFileError::Io`].
+    pub fn read(kind: &'static str, path: &str) -> Result<String, Self> {
+        std::fs::read_to_string(path).map_err(|source| Self::Io {
+            kind,
+            path: path.to_owned(),
+            source,
+        })
+    }
+}
+
 /// Loads a model by shipped name or by path. A name never touches the file system; anything
 /// else is read as a path. Returns the parameters and the name to show for the file.
 ///
@@ -61,11 +106,7 @@ pub fn load_model(name_or_path: &str) -> Result<(ModelParams, String), ModelFile
         let shown = format!("models/{name}.toml (built in)");
         return Ok((ModelParams::parse(text, &shown)?, shown));
     }
-    let path = Path::new(name_or_path);
-    let text = std::fs::read_to_string(path).map_err(|source| ModelFileError::Io {
-        path: name_or_path.to_owned(),
-        source,
-    })?;
+    let text = ConfigFileError::read("model", name_or_path)?;
     Ok((
         ModelParams::parse(&text, name_or_path)?,
         name_or_path.to_owned(),

@@ -4,7 +4,6 @@
 use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::reference::Reference;
 use controller::{DesignWeights, Kind};
-use plant::source::{line_column, toml_error_location, toml_error_message};
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
@@ -197,42 +196,8 @@ impl Default for EstimatorSettings {
     }
 }
 
-/// A scenario that could not be used; every variant names the file.
-#[derive(Debug, thiserror::Error)]
-pub enum ScenarioError {
-    /// Not readable.
-    #[error("{path}: cannot read scenario file")]
-    Io {
-        /// The path.
-        path: String,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// Syntax, unknown/missing field, wrong type.
-    #[error("{path}:{line}:{column}: {message}")]
-    Parse {
-        /// The file.
-        path: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// The parser's message.
-        message: String,
-    },
-    /// A value that is not allowed.
-    #[error("{path}:{line}: field `{field}`: {message}")]
-    Invalid {
-        /// The file.
-        path: String,
-        /// 1-based line.
-        line: usize,
-        /// The field.
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
-}
+/// A scenario file that could not be used (the same error as a model file's).
+pub type ScenarioError = plant::source::ConfigFileError;
 
 impl Scenario {
     /// Loads a shipped scenario by name, or a file by path. Returns it and the name to show.
@@ -244,10 +209,7 @@ impl Scenario {
             let shown = format!("scenarios/{name}.toml (built in)");
             return Ok((Self::parse(text, &shown)?, shown));
         }
-        let text = std::fs::read_to_string(name_or_path).map_err(|source| ScenarioError::Io {
-            path: name_or_path.to_owned(),
-            source,
-        })?;
+        let text = ScenarioError::read("scenario", name_or_path)?;
         Ok((Self::parse(&text, name_or_path)?, name_or_path.to_owned()))
     }
 
@@ -256,22 +218,10 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError::Parse`] and [`ScenarioError::Invalid`].
     pub fn parse(text: &str, path: &str) -> Result<Self, ScenarioError> {
-        let s: Self = toml::from_str(text).map_err(|e| {
-            let (line, column, key) = toml_error_location(text, &e);
-            ScenarioError::Parse {
-                path: path.to_owned(),
-                line,
-                column,
-                message: toml_error_message(&e, key.as_deref()),
-            }
-        })?;
-        let invalid =
-            |field: &str, span: std::ops::Range<usize>, message: String| ScenarioError::Invalid {
-                path: path.to_owned(),
-                line: line_column(text, span.start).0,
-                field: field.to_owned(),
-                message,
-            };
+        let s: Self = toml::from_str(text).map_err(|e| ScenarioError::toml(text, path, &e))?;
+        let invalid = |field: &str, span: std::ops::Range<usize>, message: String| {
+            ScenarioError::invalid(text, path, field, span.start, message)
+        };
         let duration = *s.duration_s.get_ref();
         if !(duration.is_finite() && duration > 0.0) {
             return Err(invalid(
