@@ -84,6 +84,9 @@ struct RunArgs {
     /// Start swapped-in and restarted controllers at zero state instead of bumplessly.
     #[arg(long)]
     no_bumpless: bool,
+    /// Do not read stdin for keys (1-5 swap to lqi, lqgi, h2, hinf, mixed; q stops).
+    #[arg(long)]
+    no_keys: bool,
     /// Internal (tests): use this run id instead of a generated one.
     #[arg(long, hide = true, value_name = "ID")]
     run_id: Option<String>,
@@ -360,6 +363,7 @@ fn run_cmd(args: &RunArgs) -> Result<()> {
         summary_json: args.summary_json.clone(),
         record: args.record.clone(),
         progress: !args.quiet,
+        keys: !args.no_keys,
         exe: std::env::current_exe()?,
         run_id: args.run_id.clone(),
     };

@@ -38,6 +38,7 @@ fn run(dir: &Path, name: &str, extra: &[&str]) -> (Output, serde_json::Value) {
 
 #[test]
 fn killed_controller_and_estimator_are_restarted_in_lockstep() {
+    let _machine = common::shared();
     let dir = scratch("fault-kill-lockstep");
     let (out, s) = run(
         &dir,
@@ -62,6 +63,7 @@ fn killed_controller_and_estimator_are_restarted_in_lockstep() {
 
 #[test]
 fn killed_controller_and_estimator_are_restarted_in_real_time() {
+    let _machine = common::shared();
     let dir = scratch("fault-kill-rt");
     let scenario = dir.join("restart.toml");
     let text_in = format!(
@@ -91,6 +93,7 @@ fn killed_controller_and_estimator_are_restarted_in_real_time() {
 
 #[test]
 fn a_killed_plant_ends_the_run_with_an_error() {
+    let _machine = common::shared();
     let dir = scratch("fault-kill-plant");
     let (out, s) = run(
         &dir,
@@ -108,6 +111,7 @@ fn a_killed_plant_ends_the_run_with_an_error() {
 
 #[test]
 fn injected_faults_are_counted_and_never_applied() {
+    let _machine = common::shared();
     let dir = scratch("fault-inject");
     let (out, s) = run(
         &dir,
@@ -128,8 +132,20 @@ fn injected_faults_are_counted_and_never_applied() {
     );
     assert!(out.status.success(), "{}", text(&out));
     assert_eq!(s["ticks"], 300);
-    // The NaN command reaches the plant and the estimator: both reject it.
-    assert_eq!(s["rejected_samples"], 2);
+    // The NaN command is the plant's to judge: rejected and counted once (the estimator, which
+    // sees it too, only skips it for pairing).
+    assert_eq!(s["rejected_samples"], 1);
+    let node = |name: &str| {
+        s["nodes"]
+            .as_array()
+            .expect("nodes")
+            .iter()
+            .find(|n| n["node"] == name)
+            .cloned()
+            .expect("node reported")
+    };
+    assert_eq!(node("plant")["rejected"], 1);
+    assert_eq!(node("estimator")["ignored_commands"], 1);
     // LQGI gets no estimate while the measurements are dropped: the plant holds 20 ticks.
     assert_eq!(s["held_ticks"], 20);
     assert!(
@@ -142,6 +158,7 @@ fn injected_faults_are_counted_and_never_applied() {
 
 #[test]
 fn a_foreign_command_publisher_is_rejected_and_counted() {
+    let _machine = common::alone();
     let dir = scratch("fault-foreign");
     let sum = dir.join("foreign.json");
     let rrd = dir.join("foreign.rrd");
@@ -198,10 +215,12 @@ fn a_foreign_command_publisher_is_rejected_and_counted() {
     assert!(status.success());
     let s = summary(&sum);
     assert!(s["ticks"].as_u64().expect("ticks") >= 390, "{s}");
-    let rejected = s["rejected_samples"].as_u64().expect("rejected");
-    assert!(
-        rejected >= u64::from(sent),
-        "{rejected} rejected of {sent} foreign commands"
+    // Each foreign command is rejected once, by the plant.
+    assert_eq!(
+        s["rejected_samples"],
+        u64::from(sent),
+        "{sent} foreign commands: {}",
+        s["nodes"]
     );
     assert!(s["max_abs_input_rad"]["lat"].as_f64().expect("lat") < 0.5);
     assert_no_stale_resources(run_id);

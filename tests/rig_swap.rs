@@ -67,6 +67,7 @@ fn assert_every_tick(records: &[TickRecord], n: u64) {
 
 #[test]
 fn scheduled_swaps_in_lockstep_lose_no_tick_and_are_bumpless() {
+    let _machine = common::shared();
     let dir = scratch("swap-lockstep");
     let swaps = [
         "--lockstep",
@@ -118,6 +119,7 @@ fn scheduled_swaps_in_lockstep_lose_no_tick_and_are_bumpless() {
 
 #[test]
 fn scheduled_swaps_in_real_time_lose_no_tick() {
+    let _machine = common::alone();
     let dir = scratch("swap-realtime");
     let (s, records) = fly(
         &dir,
@@ -134,6 +136,7 @@ fn scheduled_swaps_in_real_time_lose_no_tick() {
     // Every tick is recorded; what the swap guarantees beyond that is checked at the flips:
     // both ticks recorded, the new id applied, not held (elsewhere a loaded machine may miss).
     assert_eq!(s["ticks"], 600, "{s}");
+    let held: Vec<u64> = records.iter().filter(|r| r.held).map(|r| r.tick).collect();
     let j = jumps(&s);
     assert_eq!(j.len(), 2);
     for (w, id) in s["swaps"].as_array().expect("swaps").iter().zip([2u32, 3]) {
@@ -146,7 +149,7 @@ fn scheduled_swaps_in_real_time_lose_no_tick() {
             .iter()
             .find(|r| r.tick + 1 == f)
             .expect("tick before recorded");
-        assert!(!at.held, "no held tick at the flip");
+        assert!(!at.held, "no held tick at the flip {f}; held: {held:?}");
         assert_eq!((before.controller_id, at.controller_id), (id - 1, id));
     }
     for j in &j {
@@ -156,6 +159,7 @@ fn scheduled_swaps_in_real_time_lose_no_tick() {
 
 #[test]
 fn swap_to_an_infeasible_design_is_refused_and_the_run_goes_on() {
+    let _machine = common::shared();
     let dir = scratch("swap-infeasible");
     let scenario = dir.join("bad-hinf.toml");
     let text_in = include_str!("../scenarios/helix.toml").replace(
@@ -194,6 +198,7 @@ fn swap_to_an_infeasible_design_is_refused_and_the_run_goes_on() {
 
 #[test]
 fn helirig_swap_from_a_second_process_changes_the_active_controller() {
+    let _machine = common::shared();
     let dir = scratch("swap-remote");
     let remote_id = unique("swap-remote");
     let registry = dir.join("runs");

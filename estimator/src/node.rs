@@ -12,8 +12,11 @@ const HISTORY: usize = 16;
 /// What the estimator counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct EstimatorCounters {
-    /// Samples refused: wrong run token or non-finite.
+    /// Ticks and measurements refused: wrong run token or non-finite.
     pub rejected: u64,
+    /// Bad commands skipped for pairing. Not in `rejected`: commands are the plant's to judge,
+    /// and it counts each one, so a run's `rejected_samples` counts a bad command once.
+    pub ignored_commands: u64,
     /// Measurements for a tick already estimated.
     pub stale: u64,
     /// Measurements that skipped ticks.
@@ -79,8 +82,10 @@ impl EstimatorNode {
 
     /// A command (from any controller): kept for pairing.
     pub fn on_command(&mut self, command: &Command) {
-        if self.accept(command.header.run_token, command.is_finite()) {
+        if command.header.run_token == self.run_token && command.is_finite() {
             push_bounded(&mut self.commands, *command);
+        } else {
+            self.counters.ignored_commands += 1;
         }
     }
 

@@ -13,14 +13,18 @@ pub const MAX_SANE_COMMAND_RAD: f64 = 10.0;
 /// What the plant counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlantCounters {
-    /// Samples refused: wrong run token, non-finite, out of range, or a command from a
-    /// controller id the supervisor did not start (neither active nor shadow at that tick).
+    /// Samples refused: wrong run token, non-finite, out of range, a command from a controller
+    /// id the supervisor did not start (neither active nor shadow at the latest tick), or a
+    /// command of the active controller for a tick other than the pending one.
     pub rejected: u64,
     /// Of `rejected`: commands from an unknown controller id.
     pub foreign: u64,
+    /// Of `rejected`: commands of the active controller for another tick (late after a hold,
+    /// early, or a second one for a tick already applied).
+    pub wrong_tick: u64,
     /// Ticks on which the last command was held.
     pub held: u64,
-    /// Commands for a tick other than the pending one (late or early).
+    /// Ticks for a tick already stepped (ignored).
     pub stale: u64,
     /// Ticks that did not follow the previous one (a gap in the tick sequence).
     pub gaps: u64,
@@ -31,22 +35,21 @@ pub struct PlantCounters {
 pub enum CommandOutcome {
     /// Applied for this tick.
     Applied(u64),
-    /// From a controller that is not active at this tick (shadow): not applied, not an error.
+    /// From the tick's shadow (or retiring) controller: not applied, not an error.
     Shadow,
-    /// For another tick.
-    Stale,
-    /// Refused (token, non-finite, range, unknown controller id).
+    /// Refused and counted: token, non-finite, range, unknown controller id, or wrong tick.
     Rejected,
 }
 
 #[derive(Debug, Clone)]
 struct Pending {
     tick: u64,
-    active_id: u32,
-    shadow_id: u32,
     delay: u64,
     noise: Vec<f64>,
 }
+
+/// Ticks of controller ids kept to judge a command by its own tick.
+const ID_HISTORY: usize = 16;
 
 /// Accepted commands kept for the command-delay fault (ticks).
 const DELAY_HISTORY: usize = 256;
@@ -66,6 +69,9 @@ pub struct PlantNode {
     sim: PlantSim,
     run_token: u64,
     pending: Option<Pending>,
+    /// (tick, active id, shadow id) of the latest ticks: a command is judged by the ids of its
+    /// own tick (the new controller's late shadow command after a flip is not an error).
+    ids: std::collections::VecDeque<(u64, u32, u32)>,
     last: Option<LastApplied>,
     next_tick: u64,
     counters: PlantCounters,
@@ -79,6 +85,7 @@ impl PlantNode {
             sim,
             run_token,
             pending: None,
+            ids: std::collections::VecDeque::with_capacity(ID_HISTORY),
             last: None,
             next_tick: 0,
             counters: PlantCounters::default(),
@@ -126,10 +133,13 @@ impl PlantNode {
         let header = SampleHeader::new(k, tick.header.sim_time_s, self.run_token);
         let measurement = Measurement::new(header, self.sim.measure(&tick.measurement_noise_ftps));
         let truth = self.truth(header);
+        if self.ids.len() == ID_HISTORY {
+            self.ids.pop_front();
+        }
+        self.ids
+            .push_back((k, tick.active_controller_id, tick.shadow_controller_id));
         self.pending = Some(Pending {
             tick: k,
-            active_id: tick.active_controller_id,
-            shadow_id: tick.shadow_controller_id,
             delay: tick.command_delay(),
             noise: tick.process_noise().to_vec(),
         });
@@ -147,23 +157,31 @@ impl PlantNode {
             self.counters.rejected += 1;
             return CommandOutcome::Rejected;
         }
-        let Some(pending) = &self.pending else {
-            self.counters.stale += 1;
-            return CommandOutcome::Stale;
-        };
         let id = command.controller_id;
-        if id == 0 || (id != pending.active_id && id != pending.shadow_id) {
+        let (active_id, shadow_id) = self
+            .ids
+            .iter()
+            .rev()
+            .find(|(t, _, _)| *t == command.header.tick)
+            .or(self.ids.back())
+            .map_or((0, 0), |(_, a, s)| (*a, *s));
+        if id == 0 || (id != active_id && id != shadow_id) {
             self.counters.rejected += 1;
             self.counters.foreign += 1;
             return CommandOutcome::Rejected;
         }
-        if id != pending.active_id {
+        if id != active_id {
             return CommandOutcome::Shadow;
         }
-        if command.header.tick != pending.tick {
-            self.counters.stale += 1;
-            return CommandOutcome::Stale;
-        }
+        let Some(pending) = self
+            .pending
+            .as_ref()
+            .filter(|p| p.tick == command.header.tick)
+        else {
+            self.counters.rejected += 1;
+            self.counters.wrong_tick += 1;
+            return CommandOutcome::Rejected;
+        };
         let k = pending.tick;
         let delay = pending.delay;
         if self.history.len() == DELAY_HISTORY {

@@ -69,11 +69,46 @@ fn a_missed_command_is_held_and_counted() {
     assert_eq!(truth2.held, 1);
     assert_eq!(truth2.applied_u_rad, [0.2, 0.0, 0.0, 0.0]);
     assert_eq!(n.counters().held, 1);
-    // The late command for tick 1 is stale now.
+    // The late command for tick 1 is for the wrong tick now: refused and counted.
     assert_eq!(
         n.on_command(&command(1, 1, [0.0; 4]), 4),
-        CommandOutcome::Stale
+        CommandOutcome::Rejected
     );
+    // So is a second command for a tick already applied.
+    n.on_command(&command(2, 1, [0.0; 4]), 5);
+    assert_eq!(
+        n.on_command(&command(2, 1, [0.3; 4]), 6),
+        CommandOutcome::Rejected
+    );
+    let c = n.counters();
+    assert_eq!((c.rejected, c.wrong_tick, c.foreign), (2, 2, 0));
+}
+
+#[test]
+fn a_command_is_judged_by_the_ids_of_its_own_tick() {
+    let mut n = node();
+    // Tick 0: controller 1 active, 2 in shadow. Tick 1: the flip (2 active, 1 retiring).
+    let mut t0 = tick(0, 1);
+    t0.shadow_controller_id = 2;
+    n.on_tick(&t0, 0).expect("tick 0");
+    n.on_command(&command(0, 1, [0.1; 4]), 1);
+    let mut t1 = tick(1, 2);
+    t1.shadow_controller_id = 1;
+    n.on_tick(&t1, 2).expect("tick 1");
+    // Controller 2's shadow command for tick 0, arriving late, is still a shadow command.
+    assert_eq!(
+        n.on_command(&command(0, 2, [0.1; 4]), 3),
+        CommandOutcome::Shadow
+    );
+    assert_eq!(
+        n.on_command(&command(1, 1, [0.1; 4]), 4),
+        CommandOutcome::Shadow
+    );
+    assert_eq!(
+        n.on_command(&command(1, 2, [0.2; 4]), 5),
+        CommandOutcome::Applied(1)
+    );
+    assert_eq!(n.counters().rejected, 0);
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use crate::recording;
 use crate::rig::{self, RigError, RigOptions, RigOutcome};
 use crate::setup::{RunConfig, Setup, SetupError};
-use crate::summary::{Metrics, Percentiles, RunSummary, rejected_total};
+use crate::summary::{Metrics, Percentiles, RunSummary, node_reports, rejected_total};
 use crate::viz::{self, Viz};
 use controller::Kind;
 use std::path::PathBuf;
@@ -24,6 +24,8 @@ pub struct RunRequest {
     pub record: Option<PathBuf>,
     /// Live progress line.
     pub progress: bool,
+    /// Keys in the terminal (or bytes on a piped stdin) swap and stop.
+    pub keys: bool,
     /// The helirig binary.
     pub exe: PathBuf,
     /// Where the Rerun stream goes.
@@ -109,6 +111,7 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         run_token: token(),
         lockstep: req.lockstep,
         progress: req.progress,
+        keys: req.keys,
     };
     let mut writer = match &req.record {
         Some(p) => Some(recording::Writer::create(
@@ -225,6 +228,7 @@ pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcom
         incomplete_records: o.incomplete,
         interrupted: o.interrupted,
         fatal: o.fatal.clone(),
+        nodes: node_reports(&o.node_exits),
     }
 }
 
@@ -330,13 +334,11 @@ pub fn run_node(
                 run,
                 spin,
             )?;
-            (
-                r,
-                format!(
-                    r#"{{"node":"plant","rejected":{},"foreign":{},"held":{},"stale":{},"gaps":{}}}"#,
-                    c.rejected, c.foreign, c.held, c.stale, c.gaps
-                ),
-            )
+            let counters = serde_json::json!({
+                "node": "plant", "rejected": c.rejected, "foreign": c.foreign,
+                "wrong_tick": c.wrong_tick, "held": c.held, "stale": c.stale, "gaps": c.gaps,
+            });
+            (r, counters)
         }
         NodeRole::Estimator => {
             let (r, c) = estimator::run::run(
@@ -344,26 +346,22 @@ pub fn run_node(
                 run,
                 spin,
             )?;
-            (
-                r,
-                format!(
-                    r#"{{"node":"estimator","rejected":{},"stale":{},"gaps":{},"missing_command":{}}}"#,
-                    c.rejected, c.stale, c.gaps, c.missing_command
-                ),
-            )
+            let counters = serde_json::json!({
+                "node": "estimator", "rejected": c.rejected, "ignored_commands": c.ignored_commands,
+                "stale": c.stale, "gaps": c.gaps, "missing_command": c.missing_command,
+            });
+            (r, counters)
         }
         NodeRole::Controller { kind, id, bumpless } => {
             let logic = controller::node::ControllerNode::new(setup.controller(kind)?, id, token)
                 .with_bumpless(bumpless);
             let (r, c) = controller::run::run(logic, &format!("controller-{id}"), run, spin)?;
-            (
-                r,
-                format!(
-                    r#"{{"node":"controller-{id}","kind":"{kind}","rejected":{},"gaps":{},"commands":{}}}"#,
-                    c.rejected, c.gaps, c.commands
-                ),
-            )
+            let counters = serde_json::json!({
+                "node": format!("controller-{id}"), "kind": kind.name(), "rejected": c.rejected,
+                "gaps": c.gaps, "commands": c.commands,
+            });
+            (r, counters)
         }
     };
-    Ok((reason, counters))
+    Ok((reason, counters.to_string()))
 }

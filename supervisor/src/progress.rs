@@ -4,6 +4,17 @@ use crate::record::TickRecord;
 use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
 
+/// Prints a line on stderr above the progress line: on a terminal the progress line is erased
+/// first (the next update redraws it), so the two never run together.
+pub fn note(text: &str) {
+    let mut e = std::io::stderr();
+    let _ = if e.is_terminal() {
+        writeln!(e, "\r\x1b[2K{text}")
+    } else {
+        writeln!(e, "{text}")
+    };
+}
+
 /// Updates a one-line status at most a few times a second.
 #[derive(Debug)]
 pub struct Progress {

@@ -129,6 +129,9 @@ pub struct SwapSummary {
     pub ok: bool,
     /// Why not, or "ok".
     pub reason: String,
+    /// Who asked: `scheduled` (scenario or `--swap-at`), `remote` (`helirig swap`), `key`.
+    #[serde(default)]
+    pub origin: String,
     /// Largest change of the applied input across the flip tick, rad (`None` if refused).
     pub jump_rad: Option<f64>,
 }
@@ -142,7 +145,10 @@ pub struct RunSummary {
     pub held_ticks: u64,
     /// Commands that did not reach the plant before the next tick was due.
     pub deadline_misses: u64,
-    /// Samples refused by the nodes (token, non-finite, range).
+    /// Samples refused, each once, by the node that would have used them: wrong run token,
+    /// non-finite, out of range, a controller id the supervisor did not start, or a command for
+    /// the wrong tick (commands are judged by the plant, measurements by the estimator and the
+    /// controllers, estimates by the controllers). The break-down is in `nodes`.
     pub rejected_samples: u64,
     /// Swaps.
     pub swaps: Vec<SwapSummary>,
@@ -182,6 +188,27 @@ pub struct RunSummary {
     pub interrupted: bool,
     /// Ended early because a node died.
     pub fatal: Option<String>,
+    /// Every node process of the run, restarted and swapped-out ones included: the counters it
+    /// printed at exit, its exit status and whether the supervisor had to kill it.
+    #[serde(default)]
+    pub nodes: Vec<serde_json::Value>,
+}
+
+/// Each node's counters with how it ended, for [`RunSummary::nodes`].
+pub fn node_reports(exits: &[crate::rig::children::NodeExit]) -> Vec<serde_json::Value> {
+    exits
+        .iter()
+        .map(|e| {
+            let mut v = e
+                .counters
+                .clone()
+                .filter(serde_json::Value::is_object)
+                .unwrap_or_else(|| serde_json::json!({ "node": e.name }));
+            v["exit"] = e.status.map(|s| s.to_string()).into();
+            v["killed"] = e.killed.into();
+            v
+        })
+        .collect()
 }
 
 /// Sums the `rejected` counters the nodes printed at exit.

@@ -2,7 +2,29 @@
 #![allow(dead_code)]
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+
+/// The machine, as the tests of one test binary share it (they run as threads of one process).
+static MACHINE: std::sync::RwLock<()> = std::sync::RwLock::new(());
+
+/// For a test whose assertions depend on timing (a real-time deadline at a given tick, no
+/// sample lost from a 4-deep queue): it runs while no other test of its binary runs. On a
+/// 2-core machine a concurrent lockstep test keeps both cores busy, and a real-time node then
+/// waits milliseconds for a CPU. Measured on the development VM with the real-time swap test:
+/// next to two busy loops it held the tick of a flip in 1 of 6 runs, next to one in 0 of 12,
+/// alone in none.
+pub fn alone() -> std::sync::RwLockWriteGuard<'static, ()> {
+    MACHINE
+        .write()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// For every other test of a binary that has an [`alone`] test.
+pub fn shared() -> std::sync::RwLockReadGuard<'static, ()> {
+    MACHINE
+        .read()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
 
 /// A fresh scratch directory for one test.
 pub fn scratch(name: &str) -> PathBuf {
@@ -30,7 +52,7 @@ pub fn helirig_rerun(args: &[&str]) -> Output {
 /// A `Command` for `helirig` with Rerun enabled.
 pub fn helirig_command_rerun(args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_helirig"));
-    c.args(args).env_remove("RERUN");
+    c.args(args).env_remove("RERUN").stdin(Stdio::null());
     c
 }
 
@@ -40,6 +62,8 @@ pub fn helirig_command(args: &[&str]) -> Command {
     // Tests that do not ask for a Rerun sink must not write runs/*.rrd or stream to a viewer
     // that happens to be listening (RERUN=off is Rerun's own switch).
     c.args(args).env("RERUN", "off");
+    // The rig reads keys from stdin; a test must not take a developer's terminal.
+    c.stdin(Stdio::null());
     c
 }
 

@@ -9,9 +9,11 @@ pub mod clock;
 pub mod crew;
 pub mod faults;
 mod flight;
+pub mod keys;
 mod recorder;
 pub mod remote;
 pub mod swap;
+mod swapping;
 
 use crate::record::TickRecord;
 use crate::reference::TargetPath;
@@ -63,6 +65,8 @@ pub struct RigOptions {
     pub lockstep: bool,
     /// Print a live progress line on stderr.
     pub progress: bool,
+    /// Read keys from stdin during the flight (see [`keys`]).
+    pub keys: bool,
 }
 
 /// Why the rig could not fly.
@@ -319,7 +323,16 @@ pub fn fly(
         fatal: None,
         ready_seen: ready,
         lockstep_timeouts: 0,
+        keys: if opts.keys {
+            keys::Keys::from_stdin()
+        } else {
+            None
+        },
+        stop_key: false,
     };
+    if opts.progress && f.keys.as_ref().is_some_and(keys::Keys::on_terminal) {
+        eprintln!("{}", keys::help());
+    }
     let mut noise = setup.noise_source();
     let mut target = TargetPath::default();
     let n_ticks = cfg.ticks();
@@ -330,7 +343,7 @@ pub fn fly(
     let t_start = Instant::now();
     let mut last_sent: Option<u64> = None;
     for k in 0..n_ticks {
-        if ports::termination_requested(&node) {
+        if ports::termination_requested(&node) || f.stop_key {
             interrupted = true;
             break;
         }

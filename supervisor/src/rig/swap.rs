@@ -28,6 +28,19 @@ pub enum Origin {
     Scheduled,
     /// `helirig swap` (answered on the swap service when done).
     Remote,
+    /// A key in the supervisor's terminal.
+    Key,
+}
+
+impl Origin {
+    /// The name in the summary's `swaps`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Origin::Scheduled => "scheduled",
+            Origin::Remote => "remote",
+            Origin::Key => "key",
+        }
+    }
 }
 
 /// A swap waiting to start.

@@ -137,26 +137,68 @@ pub struct Viz {
     dropped: u64,
 }
 
+/// Niceness of the logging thread and of the threads Rerun starts from it (Linux: per thread;
+/// raising it needs no privilege). A viewer started by `--spawn` inherits it too, which keeps
+/// its rendering from competing with a real-time run on a small machine.
+pub const LOGGING_NICE: i32 = 10;
+
+fn lower_priority() {
+    // Best effort: if the OS refuses, the recording is the same, only the loop has less room.
+    let _ = rustix::process::setpriority_process(None, LOGGING_NICE);
+}
+
 impl Viz {
     /// Opens `sink`, sends the recording properties, the styling and the blueprint, and starts
     /// the logging thread.
+    ///
+    /// The logging thread runs at a lower CPU priority ([`LOGGING_NICE`]) and opens the sink
+    /// itself, so that Rerun's own threads (batcher, encoder, file or network writer), which it
+    /// starts, inherit that priority: encoding a batch costs milliseconds of CPU, and on a
+    /// 2-core machine that made the loop's processes miss deadlines (measured: the tick of a
+    /// swap event had 2–5 ms loop latency instead of 0.3 ms, and was held in 4 of 5 runs next
+    /// to one busy process).
     ///
     /// # Errors
     /// [`VizError`] if the sink cannot be opened (no viewer to spawn, bad address, unwritable
     /// file).
     pub fn start(sink: Sink, info: &RecordingInfo) -> Result<Self, VizError> {
-        let opened = sink::open(&sink, info)?;
-        style::setup(&opened.rec, info).map_err(|e| opened.error(e))?;
         let (tx, rx): (SyncSender<Msg>, Receiver<Msg>) = sync_channel(QUEUE_TICKS);
+        let (opened_tx, opened_rx) = std::sync::mpsc::channel::<Result<(), VizError>>();
+        let info = info.clone();
         let thread = std::thread::Builder::new()
             .name("helirig-rerun".into())
-            .spawn(move || writer::run(opened, &rx))
+            .spawn(move || {
+                lower_priority();
+                let opened = sink::open(&sink, &info).and_then(|o| {
+                    style::setup(&o.rec, &info).map_err(|e| o.error(e))?;
+                    Ok(o)
+                });
+                match opened {
+                    Ok(o) => {
+                        let _ = opened_tx.send(Ok(()));
+                        writer::run(o, &rx)
+                    }
+                    Err(e) => {
+                        let _ = opened_tx.send(Err(e));
+                        Err(VizError::Thread("the sink did not open".into()))
+                    }
+                }
+            })
             .map_err(|e| VizError::Thread(e.to_string()))?;
-        Ok(Self {
-            tx: Some(tx),
-            thread: Some(thread),
-            dropped: 0,
-        })
+        match opened_rx.recv() {
+            Ok(Ok(())) => Ok(Self {
+                tx: Some(tx),
+                thread: Some(thread),
+                dropped: 0,
+            }),
+            Ok(Err(e)) => {
+                let _ = thread.join();
+                Err(e)
+            }
+            Err(_) => Err(VizError::Thread(
+                "the logging thread ended before opening the sink".into(),
+            )),
+        }
     }
 
     /// Hands one tick to the logging thread; never blocks. A full queue drops it (counted).

@@ -170,7 +170,8 @@ impl Writer {
         tick: u64,
         text: &str,
     ) -> Result<(), RecordingStreamError> {
-        self.flush()?;
+        // Not a flush of the batch: an event has its own time stamps, and a flush here put a
+        // burst of encoding on the tick of every swap and fault.
         self.time(tick, sim_time_s);
         let level = if text.starts_with("fault") || text.starts_with("restart") {
             rerun::TextLogLevel::WARN

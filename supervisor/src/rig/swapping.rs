@@ -1,0 +1,318 @@
+//! The flight's side of a live swap: orders from the schedule, `helirig swap` and the
+//! terminal's keys are queued and run one at a time — design on a thread, start the process,
+//! shadow until consistent, flip the active id — or refused with the reason.
+
+use super::crew::{self, Launch};
+use super::flight::{Flight, Out};
+use super::keys::{KeyAction, Keys};
+use super::swap::{Origin, Phase, Swap, SwapOrder, jump_at};
+use super::{READY_TIMEOUT, RigError};
+use crate::summary::SwapSummary;
+use controller::Kind;
+use controller::runtime::Measurement as Source;
+use iceoryx2::prelude::EventId;
+use std::time::{Duration, Instant};
+use wire::ports::{notify, send};
+use wire::{Control, ControlKind, Role, SampleHeader, SwapResponse, Topic};
+
+impl Flight<'_> {
+    /// Takes in swap orders (schedule, `helirig swap`) and drives the swap in progress.
+    pub(crate) fn swap_step(&mut self, k: u64, out: Out<'_>) -> Result<(), RigError> {
+        let ts = self.ts();
+        for e in &self.setup.config.swaps {
+            if (e.at_s / ts).round() as u64 == k {
+                self.queue.push_back(SwapOrder {
+                    to: e.to.name().to_owned(),
+                    origin: Origin::Scheduled,
+                });
+            }
+        }
+        if let Some(server) = self.server.as_mut() {
+            while let Some(kind) = server.poll()? {
+                self.queue.push_back(SwapOrder {
+                    to: kind,
+                    origin: Origin::Remote,
+                });
+            }
+        }
+        for key in self.keys.as_ref().map(Keys::pressed).unwrap_or_default() {
+            match key {
+                KeyAction::Swap(kind) => self.queue.push_back(SwapOrder {
+                    to: kind.name().to_owned(),
+                    origin: Origin::Key,
+                }),
+                KeyAction::Stop => {
+                    self.event(out, k, "q pressed: stopping");
+                    self.stop_key = true;
+                }
+                KeyAction::Help => crate::progress::note(&super::keys::help()),
+            }
+        }
+        if self.swap.is_none()
+            && let Some(order) = self.queue.pop_front()
+        {
+            self.start_swap(k, order, out);
+        }
+        self.advance_swap(k, out)
+    }
+
+    fn start_swap(&mut self, k: u64, order: SwapOrder, out: Out<'_>) {
+        let from = self.crew.active.launch.label();
+        let Some(to) = Kind::parse(&order.to) else {
+            let reason = format!("unknown controller kind {:?}", order.to);
+            self.refuse(k, &from, &order.to, order.origin, &reason, out);
+            return;
+        };
+        let setup = self.setup.clone();
+        let design = std::thread::spawn(move || {
+            setup
+                .design(to)
+                .map(|d| d.form.measurement)
+                .map_err(|e| e.to_string())
+        });
+        let id = self.crew.new_id();
+        self.event(
+            out,
+            k,
+            &format!("swap {from} -> {to} started (controller-{id})"),
+        );
+        self.swap = Some(Swap {
+            to,
+            from,
+            id,
+            origin: order.origin,
+            started: k,
+            phase: Phase::Designing(Some(design)),
+            process: None,
+            source: Source::Outputs,
+        });
+    }
+
+    fn advance_swap(&mut self, k: u64, out: Out<'_>) -> Result<(), RigError> {
+        let lockstep = self.opts.lockstep;
+        let Some(sw) = self.swap.as_mut() else {
+            return Ok(());
+        };
+        if let Phase::Designing(handle) = &mut sw.phase {
+            let finished = handle.as_ref().is_some_and(|h| lockstep || h.is_finished());
+            if finished && let Some(h) = handle.take() {
+                match h.join() {
+                    Ok(Ok(source)) => {
+                        sw.source = source;
+                        let launch = Launch::Builtin(sw.to);
+                        let bumpless = self.setup.config.controller.bumpless;
+                        match crew::spawn_controller(
+                            &launch,
+                            sw.id,
+                            bumpless,
+                            self.opts,
+                            &self.config_json,
+                            self.spin,
+                        ) {
+                            Ok(p) => {
+                                sw.process = Some(p);
+                                sw.phase = Phase::Starting;
+                                self.ready_seen.remove(&Role::Controller.ready_event_id());
+                            }
+                            Err(e) => {
+                                let reason = e.to_string();
+                                self.fail_swap(k, &reason, out);
+                                return Ok(());
+                            }
+                        }
+                    }
+                    Ok(Err(reason)) => {
+                        self.fail_swap(k, &format!("design failed: {reason}"), out);
+                        return Ok(());
+                    }
+                    Err(_) => {
+                        self.fail_swap(k, "the design thread panicked", out);
+                        return Ok(());
+                    }
+                }
+            }
+        }
+        if self
+            .swap
+            .as_ref()
+            .is_some_and(|s| matches!(s.phase, Phase::Starting))
+        {
+            if lockstep {
+                self.wait_shadow_up(out)?;
+            } else {
+                self.poll_events()?;
+            }
+            if let Some(sw) = self.swap.as_mut()
+                && self.ready_seen.contains(&Role::Controller.ready_event_id())
+            {
+                sw.phase = Phase::Shadow(0);
+            }
+        }
+        let Some(sw) = self.swap.as_ref() else {
+            return Ok(());
+        };
+        if sw.ready_to_flip() {
+            self.flip(k, out)?;
+        } else if sw.timed_out(k) {
+            let reason = format!(
+                "no {} consistent commands within {} ticks",
+                super::swap::CONSISTENT_TICKS,
+                super::swap::SWAP_TIMEOUT_TICKS
+            );
+            self.fail_swap(k, &reason, out);
+        }
+        Ok(())
+    }
+
+    /// Real time: takes in pending events (readiness of a starting node) without waiting.
+    fn poll_events(&mut self) -> Result<(), RigError> {
+        let seen = &mut self.ready_seen;
+        self.waiter.wait_events(
+            Duration::ZERO,
+            |ids: &[EventId]| -> Result<bool, RigError> {
+                seen.extend(ids.iter().copied());
+                Ok(true)
+            },
+        )?;
+        Ok(())
+    }
+
+    /// Lockstep: the ticks pause until the new controller has opened its ports (its readiness
+    /// event), it exits, or [`READY_TIMEOUT`] passes; it answers from the next tick on.
+    fn wait_shadow_up(&mut self, out: Out<'_>) -> Result<(), RigError> {
+        let wanted = Role::Controller.ready_event_id();
+        let started = Instant::now();
+        while started.elapsed() < READY_TIMEOUT {
+            let (rec, seen) = (&mut self.recorder, &mut self.ready_seen);
+            let up = self.waiter.wait_events(
+                Duration::from_millis(50),
+                |ids: &[EventId]| -> Result<bool, RigError> {
+                    seen.extend(ids.iter().copied());
+                    rec.drain(out)?;
+                    Ok(seen.contains(&wanted))
+                },
+            )?;
+            let died = self
+                .swap
+                .as_mut()
+                .and_then(|s| s.process.as_mut())
+                .is_none_or(|p| p.exited().is_some());
+            if up || died {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Judges the shadow controller's command for tick `k`.
+    pub(crate) fn judge_shadow(&mut self, k: u64) {
+        if let Some(sw) = self.swap.as_mut() {
+            let c = self.recorder.last_command.get(&sw.id);
+            sw.judge(k, c);
+        }
+    }
+
+    fn flip(&mut self, k: u64, out: Out<'_>) -> Result<(), RigError> {
+        let Some(mut sw) = self.swap.take() else {
+            return Ok(());
+        };
+        let old_id = self.crew.active.id;
+        let old = std::mem::replace(
+            &mut self.crew.active,
+            crew::ActiveController {
+                id: sw.id,
+                launch: Launch::Builtin(sw.to),
+                source: sw.source,
+                process: sw.process.take(),
+            },
+        );
+        if let Some(p) = old.process {
+            self.crew.retiring.push((old_id, p));
+        }
+        let stop = Control::new(
+            SampleHeader::new(k, k as f64 * self.ts(), self.opts.run_token),
+            ControlKind::Stop,
+            old_id,
+            k,
+        );
+        send(&self.controls, stop)?;
+        notify(&self.wakes.controller, Topic::Control)?;
+        let to = sw.to.name().to_owned();
+        self.event(
+            out,
+            k,
+            &format!("swap {} -> {to}: controller-{} active", sw.from, sw.id),
+        );
+        self.swaps.push(SwapSummary {
+            tick: k,
+            from: sw.from.clone(),
+            to: to.clone(),
+            ok: true,
+            reason: "ok".into(),
+            origin: sw.origin.name().to_owned(),
+            jump_rad: None,
+        });
+        if sw.origin == Origin::Remote
+            && let Some(s) = self.server.as_mut()
+        {
+            s.answer(SwapResponse::new(true, k, &sw.from, &to, "ok"));
+        }
+        Ok(())
+    }
+
+    fn refuse(&mut self, k: u64, from: &str, to: &str, origin: Origin, reason: &str, out: Out<'_>) {
+        self.event(out, k, &format!("swap {from} -> {to} refused: {reason}"));
+        self.swaps.push(SwapSummary {
+            tick: k,
+            from: from.to_owned(),
+            to: to.to_owned(),
+            ok: false,
+            reason: reason.to_owned(),
+            origin: origin.name().to_owned(),
+            jump_rad: None,
+        });
+        if origin == Origin::Remote
+            && let Some(s) = self.server.as_mut()
+        {
+            s.answer(SwapResponse::new(false, 0, from, to, reason));
+        }
+    }
+
+    /// Ends the swap in progress as failed: the old controller stays active.
+    pub(crate) fn fail_swap(&mut self, k: u64, reason: &str, out: Out<'_>) {
+        let Some(mut sw) = self.swap.take() else {
+            return;
+        };
+        if let Some(mut p) = sw.process.take() {
+            p.kill();
+            self.crew.exits.push(p.reap(super::EXIT_GRACE));
+            self.cleanup();
+        }
+        let to = sw.to.name().to_owned();
+        self.refuse(k, &sw.from, &to, sw.origin, reason, out);
+    }
+
+    /// Refuses what is still queued or in progress when the run ends.
+    pub(crate) fn end_swaps(&mut self, k: u64, out: Out<'_>) {
+        self.fail_swap(k, "the run ended before the swap completed", out);
+        while let Some(order) = self.queue.pop_front() {
+            let from = self.crew.active.launch.label();
+            self.refuse(k, &from, &order.to, order.origin, "the run ended", out);
+        }
+    }
+
+    /// The second legitimate controller id of the next tick.
+    pub(crate) fn shadow_id(&self) -> u32 {
+        match &self.swap {
+            Some(sw) if sw.process.is_some() => sw.id,
+            _ => self.crew.retiring_id(),
+        }
+    }
+
+    /// Fills in the applied-input jump of every swap that happened.
+    pub(crate) fn swap_jumps(swaps: &mut [SwapSummary], records: &[crate::record::TickRecord]) {
+        for s in swaps.iter_mut().filter(|s| s.ok) {
+            s.jump_rad = jump_at(records, s.tick);
+        }
+    }
+}
