@@ -4,12 +4,7 @@
 
 mod common;
 
-/// A run id unique to this test process (concurrent test runs on one machine never meet).
-fn unique(name: &str) -> String {
-    format!("{name}-{}", std::process::id())
-}
-
-use common::{assert_no_stale_resources, helirig, scratch, summary, text};
+use common::{assert_no_stale_resources, helirig, scratch, summary, text, unique};
 use std::path::PathBuf;
 
 /// The example's binary, next to the helirig binary (built on demand with the same profile).

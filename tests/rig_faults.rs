@@ -6,34 +6,17 @@
 
 mod common;
 
-/// A run id unique to this test process (concurrent test runs on one machine never meet).
-fn unique(name: &str) -> String {
-    format!("{name}-{}", std::process::id())
-}
-
-use common::{assert_no_stale_resources, helirig, helirig_command, scratch, summary, text};
+use common::{
+    RunFiles, assert_no_stale_resources, helirig, helirig_command, scratch, summary, text, unique,
+};
 use std::path::Path;
 use std::process::Output;
 
 fn run(dir: &Path, name: &str, extra: &[&str]) -> (Output, serde_json::Value) {
-    let run_id = &unique(name);
-    let sum = dir.join(format!("{run_id}.json"));
-    let rrd = dir.join(format!("{run_id}.rrd"));
-    let mut args = vec![
-        "run",
-        "--quiet",
-        "--run-id",
-        run_id,
-        "--summary-json",
-        sum.to_str().expect("utf-8"),
-        "--save",
-        rrd.to_str().expect("utf-8"),
-    ];
-    args.extend_from_slice(extra);
-    let out = helirig(&args);
-    assert_no_stale_resources(run_id);
-    let s = summary(&sum);
-    (out, s)
+    let files = RunFiles::new(dir, name);
+    let out = helirig(&files.run_args(extra));
+    assert_no_stale_resources(&files.run_id);
+    (out, summary(&files.summary))
 }
 
 #[test]

@@ -4,41 +4,21 @@
 
 mod common;
 
-use common::{assert_no_stale_resources, helirig_command, scratch, summary};
+use common::{RunFiles, assert_no_stale_resources, helirig_command, scratch, summary};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Stdio};
 use std::time::Duration;
 
-fn unique(name: &str) -> String {
-    format!("{name}-{}", std::process::id())
-}
-
-/// Starts `helirig run` with a piped stdin; returns the child and the summary/recording paths.
-fn start(dir: &Path, run_id: &str, extra: &[&str]) -> (Child, PathBuf, PathBuf) {
-    let (sum, rec, rrd) = (
-        dir.join(format!("{run_id}.json")),
-        dir.join(format!("{run_id}.bin")),
-        dir.join(format!("{run_id}.rrd")),
-    );
-    let mut args = vec![
-        "run",
-        "--quiet",
-        "--run-id",
-        run_id,
-        "--summary-json",
-        sum.to_str().expect("utf-8"),
-        "--record",
-        rec.to_str().expect("utf-8"),
-        "--save",
-        rrd.to_str().expect("utf-8"),
-    ];
-    args.extend_from_slice(extra);
-    let child = helirig_command(&args)
+/// Starts `helirig run` with a piped stdin; returns the child, its run id, summary and
+/// recording paths.
+fn start(dir: &Path, name: &str, extra: &[&str]) -> (Child, String, PathBuf, PathBuf) {
+    let files = RunFiles::new(dir, name);
+    let child = helirig_command(&files.run_args(extra))
         .stdin(Stdio::piped())
         .spawn()
         .expect("rig starts");
-    (child, sum, rec)
+    (child, files.run_id, files.summary, files.record)
 }
 
 /// Waits until the run's tick service exists (the supervisor is flying or about to).
@@ -64,8 +44,11 @@ fn press(child: &mut Child, keys: &[u8]) {
 #[test]
 fn key_4_swaps_a_flying_rig_to_hinf_without_losing_a_tick() {
     let dir = scratch("keys-swap");
-    let run_id = unique("keys-swap");
-    let (mut rig, sum, rec) = start(&dir, &run_id, &["--duration", "5", "--controller", "lqi"]);
+    let (mut rig, run_id, sum, rec) = start(
+        &dir,
+        "keys-swap",
+        &["--duration", "5", "--controller", "lqi"],
+    );
     wait_flying(&run_id);
     std::thread::sleep(Duration::from_millis(500));
     press(&mut rig, b"4");
@@ -101,8 +84,7 @@ fn key_4_swaps_a_flying_rig_to_hinf_without_losing_a_tick() {
 #[test]
 fn key_q_ends_the_run_with_a_complete_recording() {
     let dir = scratch("keys-stop");
-    let run_id = unique("keys-stop");
-    let (mut rig, sum, rec) = start(&dir, &run_id, &["--duration", "30"]);
+    let (mut rig, run_id, sum, rec) = start(&dir, "keys-stop", &["--duration", "30"]);
     wait_flying(&run_id);
     std::thread::sleep(Duration::from_millis(300));
     press(&mut rig, b"q");
@@ -124,10 +106,9 @@ fn key_q_ends_the_run_with_a_complete_recording() {
 #[test]
 fn no_keys_leaves_stdin_alone() {
     let dir = scratch("keys-off");
-    let run_id = unique("keys-off");
-    let (mut rig, sum, _) = start(
+    let (mut rig, run_id, sum, _) = start(
         &dir,
-        &run_id,
+        "keys-off",
         &["--lockstep", "--duration", "20", "--no-keys"],
     );
     // Written before the flight starts: with keys on this would stop it at once.

@@ -5,12 +5,9 @@
 
 mod common;
 
-/// A run id unique to this test process (concurrent test runs on one machine never meet).
-fn unique(name: &str) -> String {
-    format!("{name}-{}", std::process::id())
-}
-
-use common::{assert_no_stale_resources, helirig, helirig_command, scratch, summary, text};
+use common::{
+    RunFiles, assert_no_stale_resources, helirig, helirig_command, scratch, summary, text, unique,
+};
 use std::path::Path;
 use supervisor::record::TickRecord;
 
@@ -20,30 +17,12 @@ use supervisor::record::TickRecord;
 const BUMPLESS_JUMP_RAD: f64 = 0.05;
 
 fn fly(dir: &Path, name: &str, extra: &[&str]) -> (serde_json::Value, Vec<TickRecord>) {
-    let run_id = &unique(name);
-    let (sum, rec, rrd) = (
-        dir.join(format!("{run_id}.json")),
-        dir.join(format!("{run_id}.bin")),
-        dir.join(format!("{run_id}.rrd")),
-    );
-    let mut args = vec![
-        "run",
-        "--quiet",
-        "--run-id",
-        run_id,
-        "--summary-json",
-        sum.to_str().expect("utf-8"),
-        "--record",
-        rec.to_str().expect("utf-8"),
-        "--save",
-        rrd.to_str().expect("utf-8"),
-    ];
-    args.extend_from_slice(extra);
-    let out = helirig(&args);
+    let files = RunFiles::new(dir, name);
+    let out = helirig(&files.run_args(extra));
     assert!(out.status.success(), "{}", text(&out));
-    assert_no_stale_resources(run_id);
-    let (_, records) = supervisor::recording::read(&rec).expect("recording reads");
-    (summary(&sum), records)
+    assert_no_stale_resources(&files.run_id);
+    let (_, records) = supervisor::recording::read(&files.record).expect("recording reads");
+    (summary(&files.summary), records)
 }
 
 fn jumps(s: &serde_json::Value) -> Vec<f64> {

@@ -24,6 +24,8 @@ pub enum MixedMethod {
 
 /// The scenario's `[weights.mixed]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+// The four generalized-plant fields repeat `robust::PlantWeights` on purpose: `#[serde(flatten)]`
+// does not work with `deny_unknown_fields`, and an unknown key must stay an error with its line.
 #[serde(deny_unknown_fields)]
 pub struct MixedWeights {
     /// Diagonal of Qy (default: the LQI's 0.1, paper eq. 24).

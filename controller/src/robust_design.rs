@@ -11,6 +11,8 @@ use serde::{Deserialize, Serialize};
 
 /// The scenario's `[weights.hinf]` table: the generalized-plant weights and the γ-iteration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+// The four generalized-plant fields repeat `robust::PlantWeights` on purpose: `#[serde(flatten)]`
+// does not work with `deny_unknown_fields`, and an unknown key must stay an error with its line.
 #[serde(deny_unknown_fields)]
 pub struct HinfWeights {
     /// Diagonal of Qy (default: the LQI's 0.1, paper eq. 24).

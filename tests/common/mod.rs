@@ -26,6 +26,55 @@ pub fn shared() -> std::sync::RwLockReadGuard<'static, ()> {
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
+/// A run id unique to this test process (concurrent test runs on one machine never meet).
+pub fn unique(name: &str) -> String {
+    format!("{name}-{}", std::process::id())
+}
+
+/// The files of one test run in a scratch directory, named after its run id.
+pub struct RunFiles {
+    /// The run id (`--run-id`).
+    pub run_id: String,
+    /// `--summary-json`.
+    pub summary: PathBuf,
+    /// `--record`.
+    pub record: PathBuf,
+    /// `--save` (the Rerun recording).
+    pub rrd: PathBuf,
+}
+
+impl RunFiles {
+    /// The files of run `unique(name)` in `dir`.
+    pub fn new(dir: &std::path::Path, name: &str) -> Self {
+        let run_id = unique(name);
+        Self {
+            summary: dir.join(format!("{run_id}.json")),
+            record: dir.join(format!("{run_id}.bin")),
+            rrd: dir.join(format!("{run_id}.rrd")),
+            run_id,
+        }
+    }
+
+    /// `run --quiet --run-id … --summary-json … --record … --save …`, then `extra`.
+    pub fn run_args<'a>(&'a self, extra: &[&'a str]) -> Vec<&'a str> {
+        let path = |p: &'a PathBuf| p.to_str().expect("utf-8 path");
+        let mut args = vec![
+            "run",
+            "--quiet",
+            "--run-id",
+            &self.run_id,
+            "--summary-json",
+            path(&self.summary),
+            "--record",
+            path(&self.record),
+            "--save",
+            path(&self.rrd),
+        ];
+        args.extend_from_slice(extra);
+        args
+    }
+}
+
 /// A fresh scratch directory for one test.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
@@ -87,6 +136,17 @@ pub fn assert_no_stale_resources(run_id: &str) {
         services.is_empty(),
         "run {run_id}: services left: {services:?}"
     );
+    // The domain's own management segment, which iceoryx2 never removes by itself: the
+    // supervisor removes it through iceoryx2 when no node is left. Only looked at here.
+    let prefix = run.prefix();
+    let left: Vec<String> = std::fs::read_dir("/dev/shm")
+        .map(|d| {
+            d.filter_map(|e| e.ok()?.file_name().into_string().ok())
+                .filter(|n| n.starts_with(&prefix))
+                .collect()
+        })
+        .unwrap_or_default();
+    assert!(left.is_empty(), "run {run_id}: shared memory left: {left:?}");
 }
 
 /// Output of a command as text, for messages.

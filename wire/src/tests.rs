@@ -8,9 +8,29 @@ use iceoryx2::port::update_connections::UpdateConnections;
 use crate::ports::{self, NODE_SUBSCRIBER_BUFFER};
 use crate::*;
 
-/// A run unique to this test process and test name.
-fn test_run(name: &str) -> RunConfig {
-    RunConfig::new(RunId::new(&format!("t{}-{name}", std::process::id())).unwrap())
+/// A run unique to this test process and test name; its domain is closed when the test ends
+/// (declared before the test's nodes, it is dropped after them).
+struct TestRun(RunConfig);
+
+impl core::ops::Deref for TestRun {
+    type Target = RunConfig;
+    fn deref(&self) -> &RunConfig {
+        &self.0
+    }
+}
+
+impl Drop for TestRun {
+    fn drop(&mut self) {
+        // A test that failed may still hold a node here; its domain then stays (the census
+        // refuses), which is what a human debugging it wants.
+        let _ = self.0.close_domain();
+    }
+}
+
+fn test_run(name: &str) -> TestRun {
+    TestRun(RunConfig::new(
+        RunId::new(&format!("t{}-{name}", std::process::id())).unwrap(),
+    ))
 }
 
 fn header(tick: u64) -> SampleHeader {
