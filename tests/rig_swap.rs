@@ -65,6 +65,13 @@ fn scheduled_swaps_in_lockstep_lose_no_tick_and_are_bumpless() {
     assert_every_tick(&records, 1200);
     let smooth = jumps(&s);
     assert_eq!(smooth.len(), 2);
+    assert!(
+        s["swaps"]
+            .as_array()
+            .expect("swaps")
+            .iter()
+            .all(|w| w["origin"] == "scheduled")
+    );
     // Flip ticks: the controller id of the applied command changes exactly there.
     let flips: Vec<u64> = s["swaps"]
         .as_array()
@@ -220,9 +227,42 @@ fn helirig_swap_from_a_second_process_changes_the_active_controller() {
     assert_eq!(s["controller"], "hinf");
     assert_eq!(s["ticks"], 800, "{s}");
     assert_eq!(s["swaps"][0]["ok"], true);
+    assert_eq!(s["swaps"][0]["origin"], "remote");
     assert_no_stale_resources(&remote_id);
     assert!(
         std::fs::read_dir(&registry).map_or(0, |d| d.count()) == 0,
         "the registry entry is removed"
     );
+}
+
+#[test]
+fn a_shadow_without_consistent_output_is_refused_and_the_old_controller_stays() {
+    let _machine = common::shared();
+    let dir = scratch("swap-timeout");
+    // H∞ feeds back the measured outputs; with the measurements dropped from 0.5 s for 6 s it
+    // cannot command at all, so the swap started at 1 s times out. LQI (true state) flies on.
+    let (s, records) = fly(
+        &dir,
+        "swap-timeout",
+        &[
+            "--lockstep",
+            "--controller",
+            "lqi",
+            "--duration",
+            "8",
+            "--swap-at",
+            "1:hinf",
+            "--fault",
+            "drop:measurement@0.5+6",
+        ],
+    );
+    assert_every_tick(&records, 800);
+    assert_eq!(s["held_ticks"], 0, "LQI does not need the measurements");
+    let w = s["swaps"].as_array().expect("swaps");
+    assert_eq!(w.len(), 1, "{s}");
+    assert_eq!(w[0]["ok"], false);
+    let reason = w[0]["reason"].as_str().expect("reason");
+    assert!(reason.contains("consistent commands"), "{reason}");
+    assert_eq!(s["controller"], "lqi");
+    assert!(records.iter().all(|r| r.controller_id == 1));
 }

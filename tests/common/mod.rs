@@ -146,7 +146,10 @@ pub fn assert_no_stale_resources(run_id: &str) {
                 .collect()
         })
         .unwrap_or_default();
-    assert!(left.is_empty(), "run {run_id}: shared memory left: {left:?}");
+    assert!(
+        left.is_empty(),
+        "run {run_id}: shared memory left: {left:?}"
+    );
 }
 
 /// Output of a command as text, for messages.
