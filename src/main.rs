@@ -4,6 +4,8 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod compare_cmd;
+
 /// Exit code for a bad configuration or bad arguments (clap uses 2 for bad flags too).
 const EXIT_USAGE: u8 = 2;
 /// Exit code of a run ended by Ctrl-C (128 + SIGINT), as shells report it.
@@ -37,25 +39,22 @@ enum Command {
     Replay(ReplayArgs),
     /// Swap the controller of a running rig (live, bumpless, zero ticks lost).
     Swap(SwapArgs),
+    /// Fly every design on one scenario (lockstep, real processes) beside the paper's verdicts.
+    Compare(compare_cmd::CompareArgs),
     /// Internal: one node process of a running rig (started by `helirig run`).
     #[command(hide = true)]
     Node(NodeArgs),
 }
 
+/// The scenario and what `run` and `compare` may override in it.
 #[derive(clap::Args)]
-struct RunArgs {
+struct FlightArgs {
     /// A shipped scenario (helix, steps) or a scenario file.
     #[arg(long, default_value = supervisor::scenario::DEFAULT_SCENARIO, value_name = "NAME|FILE")]
     scenario: String,
-    /// Override the scenario's controller: lqi, lqgi, h2, hinf, mixed.
-    #[arg(long, value_name = "KIND")]
-    controller: Option<String>,
     /// Override the scenario's model (a shipped name or a path).
     #[arg(long, value_name = "NAME|FILE")]
     model: Option<String>,
-    /// Step as fast as the processes allow, bit-for-bit deterministic for a seed.
-    #[arg(long)]
-    lockstep: bool,
     /// Override the scenario's noise seed.
     #[arg(long, value_name = "N")]
     seed: Option<u64>,
@@ -65,6 +64,39 @@ struct RunArgs {
     /// Inject process and measurement noise (on) or fly noise-free (off).
     #[arg(long, value_name = "on|off", value_parser = ["on", "off"])]
     noise: Option<String>,
+}
+
+impl FlightArgs {
+    /// The scenario file with the overrides applied.
+    fn config(&self) -> Result<supervisor::RunConfig> {
+        let (scenario, _) = supervisor::Scenario::load(&self.scenario)?;
+        let mut config = supervisor::RunConfig::from_scenario(&scenario);
+        if let Some(m) = &self.model {
+            config.model = m.clone();
+        }
+        if let Some(seed) = self.seed {
+            config.seed = seed;
+        }
+        if let Some(d) = self.duration {
+            config.duration_s = d;
+        }
+        if let Some(n) = &self.noise {
+            config.noise.enabled = n == "on";
+        }
+        Ok(config)
+    }
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    #[command(flatten)]
+    flight: FlightArgs,
+    /// Override the scenario's controller: lqi, lqgi, h2, hinf, mixed.
+    #[arg(long, value_name = "KIND")]
+    controller: Option<String>,
+    /// Step as fast as the processes allow, bit-for-bit deterministic for a seed.
+    #[arg(long)]
+    lockstep: bool,
     /// Write the run summary as JSON to this file.
     #[arg(long, value_name = "FILE")]
     summary_json: Option<std::path::PathBuf>,
@@ -271,6 +303,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Run(args) => run_cmd(&args),
         Command::Replay(args) => replay(&args),
         Command::Swap(args) => swap(&args),
+        Command::Compare(args) => compare_cmd::compare(&args),
         Command::Node(args) => node(&args),
     }
 }
@@ -325,22 +358,9 @@ fn design(args: &DesignArgs) -> Result<()> {
 }
 
 fn run_cmd(args: &RunArgs) -> Result<()> {
-    let (scenario, _) = supervisor::Scenario::load(&args.scenario)?;
-    let mut config = supervisor::RunConfig::from_scenario(&scenario);
+    let mut config = args.flight.config()?;
     if let Some(k) = &args.controller {
         config.controller.kind = parse_kind(k)?;
-    }
-    if let Some(m) = &args.model {
-        config.model = m.clone();
-    }
-    if let Some(seed) = args.seed {
-        config.seed = seed;
-    }
-    if let Some(d) = args.duration {
-        config.duration_s = d;
-    }
-    if let Some(n) = &args.noise {
-        config.noise.enabled = n == "on";
     }
     for spec in &args.swap_at {
         config

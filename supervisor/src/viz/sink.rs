@@ -22,6 +22,8 @@ pub enum Sink {
     Connect(String),
     /// Write an `.rrd` file.
     Save(PathBuf),
+    /// No stream (`helirig compare` without `--save-dir`).
+    Off,
     /// A viewer listening on the default port, otherwise `runs/<scenario>-<timestamp>.rrd`.
     /// (With `RERUN=off` in the environment, no sink at all.)
     Auto {
@@ -171,6 +173,11 @@ pub(super) fn open(sink: &Sink, info: &RecordingInfo) -> Result<Opened, VizError
         });
     }
     match sink {
+        Sink::Off => Ok(Opened {
+            rec: RecordingStream::disabled(),
+            target: "nowhere".to_owned(),
+            saved_to: None,
+        }),
         Sink::Save(path) => file(path),
         Sink::Connect(addr) => grpc(connect_url(addr)),
         Sink::Spawn => {
