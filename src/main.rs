@@ -4,6 +4,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench_cmd;
 mod compare_cmd;
 
 /// Exit code for a bad configuration or bad arguments (clap uses 2 for bad flags too).
@@ -41,6 +42,8 @@ enum Command {
     Swap(SwapArgs),
     /// Fly every design on one scenario (lockstep, real processes) beside the paper's verdicts.
     Compare(compare_cmd::CompareArgs),
+    /// Measure design times, the lockstep rate beside the in-process loop, real-time latency.
+    Bench(bench_cmd::BenchArgs),
     /// Internal: one node process of a running rig (started by `helirig run`).
     #[command(hide = true)]
     Node(NodeArgs),
@@ -304,6 +307,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Replay(args) => replay(&args),
         Command::Swap(args) => swap(&args),
         Command::Compare(args) => compare_cmd::compare(&args),
+        Command::Bench(args) => bench_cmd::bench(&args),
         Command::Node(args) => node(&args),
     }
 }

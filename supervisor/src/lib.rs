@@ -2,6 +2,7 @@
 //! reaping the node processes, live swap, faults, recording and reports.
 #![deny(unsafe_code)]
 
+pub mod bench;
 pub mod compare;
 pub mod inproc;
 pub mod launch;
