@@ -4,10 +4,11 @@
 use crate::node::{CommandOutcome, PlantCounters, PlantNode};
 use core::time::Duration;
 use iceoryx2::prelude::EventId;
+use wire::anticipate::{GRACE, LEAD};
 use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
 use wire::{
-    APPLIED_EVENT, Command, Endpoint, ExitReason, Measurement, Role, RunConfig, Tick, Topic, Truth,
-    WireError,
+    APPLIED_EVENT, Command, Endpoint, ExitReason, Measurement, Role, RunConfig, Tick, TickSchedule,
+    Topic, Truth, WireError,
 };
 
 /// How long one wait may block before the loop checks for signals and a vanished parent.
@@ -34,44 +35,59 @@ pub fn run(
     let wake_controller = ep.wake_notifier(Role::Controller)?;
     let wake_supervisor = ep.wake_notifier(Role::Supervisor)?;
     ep.announce_ready()?;
+    let mut schedule = TickSchedule::default();
     loop {
         let mut stop: Option<Tick> = None;
-        ep.wait(POLL_TIMEOUT, || -> Result<bool, WireError> {
-            let mut progress = false;
-            // Commands are drained before each tick is handled: one that arrived before the
-            // next tick is applied, not counted as a deadline miss.
-            let drain_commands = |logic: &mut PlantNode| -> Result<bool, WireError> {
-                let mut applied = false;
-                while let Some(c) = receive_next(&commands)? {
-                    if let CommandOutcome::Applied(_) = logic.on_command(&c, wire::mono_now_ns()) {
-                        ep.notify_supervisor(EventId::new(APPLIED_EVENT))?;
-                        applied = true;
+        // With a tick's command pending, the command is what comes next (soon): wait for it as
+        // usual. Otherwise the next tick is what comes, and when is known.
+        let due = match logic.pending_tick() {
+            Some(_) => None,
+            None => schedule.next_due_ns(),
+        };
+        ep.wait_expecting(
+            POLL_TIMEOUT,
+            due,
+            (LEAD, GRACE),
+            || -> Result<bool, WireError> {
+                let mut progress = false;
+                // Commands are drained before each tick is handled: one that arrived before the
+                // next tick is applied, not counted as a deadline miss.
+                let drain_commands = |logic: &mut PlantNode| -> Result<bool, WireError> {
+                    let mut applied = false;
+                    while let Some(c) = receive_next(&commands)? {
+                        if let CommandOutcome::Applied(_) =
+                            logic.on_command(&c, wire::mono_now_ns())
+                        {
+                            ep.notify_supervisor(EventId::new(APPLIED_EVENT))?;
+                            applied = true;
+                        }
                     }
-                }
-                Ok(applied)
-            };
-            progress |= drain_commands(&mut logic)?;
-            while let Some(t) = receive_next(&ticks)? {
+                    Ok(applied)
+                };
                 progress |= drain_commands(&mut logic)?;
-                // The stop order is honored only with the run's token (a foreign STOP is ignored).
-                if t.is_stop() && t.header.run_token == logic.run_token() {
-                    stop = Some(t);
-                    return Ok(true);
-                }
-                if let Some((m, truth)) = logic.on_tick(&t, wire::mono_now_ns()) {
-                    // Fault injection: a dropped measurement is never published.
-                    if !t.drops_measurement() {
-                        send(&measurements, m)?;
+                while let Some(t) = receive_next(&ticks)? {
+                    progress |= drain_commands(&mut logic)?;
+                    // The stop order is honored only with the run's token (a foreign STOP is ignored).
+                    if t.is_stop() && t.header.run_token == logic.run_token() {
+                        stop = Some(t);
+                        return Ok(true);
                     }
-                    send(&truths, truth)?;
-                    notify(&wake_estimator, Topic::Measurement)?;
-                    notify(&wake_controller, Topic::Measurement)?;
-                    // The supervisor is woken by the APPLIED event of this tick, not by its truth.
-                    progress = true;
+                    schedule.observe(&t);
+                    if let Some((m, truth)) = logic.on_tick(&t, wire::mono_now_ns()) {
+                        // Fault injection: a dropped measurement is never published.
+                        if !t.drops_measurement() {
+                            send(&measurements, m)?;
+                        }
+                        send(&truths, truth)?;
+                        notify(&wake_estimator, Topic::Measurement)?;
+                        notify(&wake_controller, Topic::Measurement)?;
+                        // The supervisor is woken by the APPLIED event of this tick, not by its truth.
+                        progress = true;
+                    }
                 }
-            }
-            Ok(progress)
-        })?;
+                Ok(progress)
+            },
+        )?;
         if let Some(t) = stop {
             send(
                 &truths,

@@ -6,7 +6,7 @@
 use crate::inproc;
 use crate::launch::{self, LaunchError, RunRequest};
 use crate::setup::Setup;
-use crate::summary::Percentiles;
+use crate::summary::{HopLatency, Percentiles};
 use controller::Kind;
 use serde::Serialize;
 use std::time::Instant;
@@ -60,6 +60,9 @@ pub struct BenchReport {
     pub lockstep_ratio: f64,
     /// Real time: tick sent → command applied, µs.
     pub loop_latency_us: Percentiles,
+    /// Real time: the loop latency split at its hops (the single IPC hops are tick → plant and
+    /// command → plant), µs.
+    pub hop_latency_us: HopLatency,
     /// Real time: tick send time − deadline, µs.
     pub tick_jitter_us: Percentiles,
     /// Real time: deadline misses.
@@ -138,6 +141,7 @@ pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchEr
         lockstep_ticks_per_s: lockstep.ticks_per_s,
         lockstep_ratio: lockstep.ticks_per_s / in_process_ticks_per_s,
         loop_latency_us: real_time.loop_latency_us,
+        hop_latency_us: real_time.hop_latency_us,
         tick_jitter_us: real_time.tick_jitter_us,
         deadline_misses: real_time.deadline_misses,
         real_time_ticks: real_time.ticks,
@@ -161,6 +165,9 @@ pub fn text(r: &BenchReport) -> String {
         "\nin-process loop        {:>10.0} ticks/s\n\
          lockstep, 4 processes  {:>10.0} ticks/s   ({:.4} of in-process)\n\
          real time, {} ticks:   loop latency p50 {:.1}  p99 {:.1}  max {:.1} us\n\
+         {:>23}one hop, tick → plant     p50 {:.1}  p99 {:.1} us\n\
+         {:>23}one hop, command → plant  p50 {:.1}  p99 {:.1} us\n\
+         {:>23}plant → command           p50 {:.1}  p99 {:.1} us (the controller's hop and compute)\n\
          {:>23}tick jitter  p50 {:.1}  p99 {:.1}  max {:.1} us   deadline misses {}",
         r.in_process_ticks_per_s,
         r.lockstep_ticks_per_s,
@@ -169,6 +176,15 @@ pub fn text(r: &BenchReport) -> String {
         r.loop_latency_us.p50,
         r.loop_latency_us.p99,
         r.loop_latency_us.max,
+        "",
+        r.hop_latency_us.tick_to_plant.p50,
+        r.hop_latency_us.tick_to_plant.p99,
+        "",
+        r.hop_latency_us.command_to_plant.p50,
+        r.hop_latency_us.command_to_plant.p99,
+        "",
+        r.hop_latency_us.plant_to_command.p50,
+        r.hop_latency_us.plant_to_command.p99,
         "",
         r.tick_jitter_us.p50,
         r.tick_jitter_us.p99,

@@ -4,7 +4,7 @@
 use crate::recording;
 use crate::rig::{self, RigError, RigOptions, RigOutcome};
 use crate::setup::{RunConfig, Setup, SetupError};
-use crate::summary::{Metrics, Percentiles, RunSummary, node_reports, rejected_total};
+use crate::summary::{HopLatency, Metrics, Percentiles, RunSummary, node_reports, rejected_total};
 use crate::viz::{self, Viz};
 use controller::Kind;
 use std::path::PathBuf;
@@ -215,6 +215,7 @@ pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcom
         } else {
             Percentiles::of(&jitter)
         },
+        hop_latency_us: HopLatency::of(&o.hops),
         wall_time_s: o.wall_time_s,
         ticks_per_s: if o.wall_time_s > 0.0 {
             ticks as f64 / o.wall_time_s
@@ -244,6 +245,8 @@ pub fn table(s: &RunSummary) -> String {
          saturated            {:.1} % of ticks\n\
          held / misses        {} / {}   rejected samples {}   incomplete records {}\n\
          loop latency         p50 {:.1}  p99 {:.1}  max {:.1} us\n\
+         its hops, p50 / p99  tick → plant {:.1} / {:.1}   plant → command {:.1} / {:.1}   \
+         command → plant {:.1} / {:.1} us\n\
          tick jitter          p50 {:.1}  p99 {:.1}  max {:.1} us\n\
          final position       [{:.1}, {:.1}, {:.1}] ft (north, east, down)",
         s.run_id,
@@ -273,6 +276,12 @@ pub fn table(s: &RunSummary) -> String {
         s.loop_latency_us.p50,
         s.loop_latency_us.p99,
         s.loop_latency_us.max,
+        s.hop_latency_us.tick_to_plant.p50,
+        s.hop_latency_us.tick_to_plant.p99,
+        s.hop_latency_us.plant_to_command.p50,
+        s.hop_latency_us.plant_to_command.p99,
+        s.hop_latency_us.command_to_plant.p50,
+        s.hop_latency_us.command_to_plant.p99,
         s.tick_jitter_us.p50,
         s.tick_jitter_us.p99,
         s.tick_jitter_us.max,

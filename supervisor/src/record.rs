@@ -40,7 +40,7 @@ pub struct TickRecord {
     pub attitude_rad: [f64; 3],
     /// Target position (the reference integrated at zero attitude), ft.
     pub target_world_ft: [f64; 3],
-    /// Tick sent → command applied, µs (0 where not measured, e.g. in-process).
+    /// Tick sent → command applied, µs (0 where not measured: in-process, or a held tick).
     pub loop_latency_us: f64,
     /// Tick send time minus its deadline, µs (0 in lockstep and in-process).
     pub tick_jitter_us: f64,

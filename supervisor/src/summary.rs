@@ -136,6 +136,31 @@ pub struct SwapSummary {
     pub jump_rad: Option<f64>,
 }
 
+/// Percentiles of each part of the loop latency (see `rig::assemble::Hops`), µs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct HopLatency {
+    /// Tick sent → the plant's Truth sent (one hop and the plant's step).
+    pub tick_to_plant: Percentiles,
+    /// Truth sent → the active command sent (the controller's hop, LQGI: and the estimator's).
+    pub plant_to_command: Percentiles,
+    /// Command sent → applied by the plant (one hop).
+    pub command_to_plant: Percentiles,
+}
+
+impl HopLatency {
+    /// Percentiles of `hops`.
+    pub fn of(hops: &[crate::rig::assemble::Hops]) -> Self {
+        let part = |f: fn(&crate::rig::assemble::Hops) -> f64| {
+            Percentiles::of(&hops.iter().map(f).collect::<Vec<f64>>())
+        };
+        Self {
+            tick_to_plant: part(|h| h.tick_to_plant_us),
+            plant_to_command: part(|h| h.plant_to_command_us),
+            command_to_plant: part(|h| h.command_to_plant_us),
+        }
+    }
+}
+
 /// The `--summary-json` contract of DESIGN.md, plus a few descriptive keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
@@ -170,6 +195,9 @@ pub struct RunSummary {
     pub loop_latency_us: Percentiles,
     /// Tick send time − deadline, µs (zero in lockstep).
     pub tick_jitter_us: Percentiles,
+    /// The loop latency split at its process hops, µs.
+    #[serde(default)]
+    pub hop_latency_us: HopLatency,
     /// Wall-clock time of the flight, s.
     pub wall_time_s: f64,
     /// Ticks per wall-clock second.

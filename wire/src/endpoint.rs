@@ -138,6 +138,20 @@ impl Endpoint {
         self.waiter.wait(timeout, poll)
     }
 
+    /// [`Waiter::wait_expecting`] on this node's wake event.
+    ///
+    /// # Errors
+    /// As [`Waiter::wait`].
+    pub fn wait_expecting<E: From<WireError>>(
+        &self,
+        timeout: Duration,
+        due_ns: Option<u64>,
+        window: (Duration, Duration),
+        poll: impl FnMut() -> Result<bool, E>,
+    ) -> Result<bool, E> {
+        self.waiter.wait_expecting(timeout, due_ns, window, poll)
+    }
+
     /// Whether the loop should end now: a termination signal, or the parent process is gone.
     pub fn exit_reason(&self) -> Option<ExitReason> {
         if ports::termination_requested(&self.node) {

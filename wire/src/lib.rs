@@ -5,6 +5,7 @@
 //! needs this crate (or its C mirror of [`samples`]) to join a run.
 #![deny(unsafe_code)]
 
+pub mod anticipate;
 pub mod endpoint;
 pub mod error;
 pub mod names;
@@ -13,6 +14,7 @@ pub mod run;
 pub mod samples;
 pub mod wake;
 
+pub use anticipate::TickSchedule;
 pub use endpoint::{Endpoint, ExitReason};
 pub use error::WireError;
 pub use names::{APPLIED_EVENT, READY_BASE, Role, ServiceNames, Topic};

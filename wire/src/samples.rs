@@ -163,6 +163,11 @@ impl Tick {
         self.flags & TICK_FLAG_STOP != 0
     }
 
+    /// True if the run steps in lockstep (no real-time schedule).
+    pub fn is_lockstep(&self) -> bool {
+        self.flags & TICK_FLAG_LOCKSTEP != 0
+    }
+
     /// True if every floating-point field is finite and `process_noise_len` is in range.
     pub fn is_finite(&self) -> bool {
         self.header.is_finite()

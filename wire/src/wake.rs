@@ -5,7 +5,9 @@
 //! Measured on the 2-core development machine (`/work/notes` of the founding session): waking a
 //! sleeping process costs 40–90 µs per hop whatever the event mechanism, while a 50 µs spin with
 //! `yield_now` between polls gives 7.8 µs per 4-hop tick; a spin without yielding starves the
-//! other processes on 2 cores. Real-time runs therefore block (spin 0), lockstep runs spin first.
+//! other processes on 2 cores. Real-time runs therefore block (spin 0), lockstep runs spin first;
+//! in real time a node that knows when its next input is due sleeps until shortly before and
+//! polls only then ([`Waiter::wait_expecting`], `crate::anticipate`).
 
 use core::time::Duration;
 use std::time::Instant;
@@ -67,6 +69,47 @@ impl Waiter {
             if poll()? {
                 return Ok(true);
             }
+        }
+    }
+
+    /// Like [`Waiter::wait`], for an input expected at `due_ns` (`CLOCK_MONOTONIC`, see
+    /// [`crate::TickSchedule`]): sleeps until `lead` before it, then polls (yielding the CPU
+    /// between polls) until the input is there or `grace` after it, then waits as
+    /// [`Waiter::wait`]. The sleep is a plain thread sleep, precise to tens of µs, where an
+    /// event wait's timeout has the kernel tick's granularity. `None`: as [`Waiter::wait`].
+    ///
+    /// # Errors
+    /// As [`Waiter::wait`].
+    pub fn wait_expecting<E: From<WireError>>(
+        &self,
+        timeout: Duration,
+        due_ns: Option<u64>,
+        (lead, grace): (Duration, Duration),
+        mut poll: impl FnMut() -> Result<bool, E>,
+    ) -> Result<bool, E> {
+        let Some(due_ns) = due_ns else {
+            return self.wait(timeout, poll);
+        };
+        let lead_ns = u64::try_from(lead.as_nanos()).unwrap_or(u64::MAX);
+        let now_ns = crate::mono_now_ns();
+        let wake_ns = due_ns.saturating_sub(lead_ns);
+        if wake_ns > now_ns {
+            // Nothing is expected before then; a sample that comes early waits in its queue.
+            let sleep = Duration::from_nanos(wake_ns - now_ns)
+                .min(timeout)
+                .min(MAX_BLOCK);
+            std::thread::sleep(sleep);
+        }
+        let give_up_ns = due_ns.saturating_add(u64::try_from(grace.as_nanos()).unwrap_or(u64::MAX));
+        loop {
+            if poll()? {
+                self.drain()?;
+                return Ok(true);
+            }
+            if crate::mono_now_ns() >= give_up_ns {
+                return self.wait(timeout, poll);
+            }
+            std::thread::yield_now();
         }
     }
 

@@ -42,6 +42,23 @@ pub struct Assembler {
     newest_estimate: Option<u64>,
     /// Records finished with a part missing (a node was down for that tick).
     pub incomplete: u64,
+    /// Per applied tick, the loop latency split at its hops, µs: tick sent → the plant's
+    /// Truth sent, → the active command sent, → the command applied (see [`Hops`]).
+    pub hops: Vec<Hops>,
+}
+
+/// One tick's loop latency split where the samples carry send stamps (`CLOCK_MONOTONIC`, one
+/// clock for every process of the machine); the three parts add up to the loop latency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hops {
+    /// Tick sent by the supervisor → Truth k sent by the plant: one hop (wake, receive) and the
+    /// plant's step.
+    pub tick_to_plant_us: f64,
+    /// Truth k sent → Command k sent: the controller's hop (LQGI: the estimator's too) and the
+    /// compute between.
+    pub plant_to_command_us: f64,
+    /// Command k sent → applied by the plant: one hop.
+    pub command_to_plant_us: f64,
 }
 
 fn copy_state(src: &[f64]) -> [f64; N_STATES] {
@@ -141,7 +158,8 @@ impl Assembler {
             .truth
             .unwrap_or_else(|| Truth::new(wire::SampleHeader::default(), &[]));
         let command = p.command;
-        let latency_us = if next.applied_from_tick == k
+        let applied = next.applied_from_tick == k && next.held == 0;
+        let latency_us = if applied
             && next.applied_mono_ns >= tick.header.sent_mono_ns
             && tick.header.sent_mono_ns > 0
         {
@@ -149,6 +167,22 @@ impl Assembler {
         } else {
             0.0
         };
+        if let (true, Some(c)) = (applied, command) {
+            let stamps = [
+                tick.header.sent_mono_ns,
+                truth.header.sent_mono_ns,
+                c.header.sent_mono_ns,
+                next.applied_mono_ns,
+            ];
+            if stamps[0] > 0 && stamps.windows(2).all(|w| w[0] <= w[1]) {
+                let us = |i: usize| (stamps[i + 1] - stamps[i]) as f64 / 1e3;
+                self.hops.push(Hops {
+                    tick_to_plant_us: us(0),
+                    plant_to_command_us: us(1),
+                    command_to_plant_us: us(2),
+                });
+            }
+        }
         TickRecord {
             tick: k,
             sim_time_s: tick.header.sim_time_s,
@@ -168,5 +202,59 @@ impl Assembler {
             loop_latency_us: latency_us,
             tick_jitter_us: p.jitter_us,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wire::SampleHeader;
+
+    fn header(k: u64, sent_ns: u64) -> SampleHeader {
+        let mut h = SampleHeader::new(k, k as f64 * 0.01, 7);
+        h.sent_mono_ns = sent_ns;
+        h
+    }
+
+    #[test]
+    fn the_hops_add_up_to_the_loop_latency() {
+        let mut a = Assembler::default();
+        a.on_tick(&Tick::new(header(0, 1_000_000), 1), [0.0; 3], 0.0);
+        a.on_measurement(&Measurement::new(header(0, 1_040_000), [0.0; 3]));
+        a.on_truth(&Truth::new(header(0, 1_040_000), &[0.0; N_STATES]));
+        a.on_estimate(&Estimate::new(header(0, 1_090_000), &[0.0; N_STATES], &[]));
+        a.on_command(&Command::new(header(0, 1_150_000), 1, [0.0; 4]));
+        let mut next = Truth::new(header(1, 1_300_000), &[0.0; N_STATES]);
+        next.applied_from_tick = 0;
+        next.applied_mono_ns = 1_210_000;
+        a.on_truth(&next);
+        let records = a.take_ready();
+        assert_eq!(records.len(), 1);
+        assert_eq!(records[0].loop_latency_us, 210.0);
+        assert_eq!(
+            a.hops,
+            [Hops {
+                tick_to_plant_us: 40.0,
+                plant_to_command_us: 110.0,
+                command_to_plant_us: 60.0,
+            }]
+        );
+    }
+
+    #[test]
+    fn a_held_tick_has_no_hops_and_no_latency() {
+        let mut a = Assembler::default();
+        a.on_tick(&Tick::new(header(0, 1_000_000), 1), [0.0; 3], 0.0);
+        a.on_truth(&Truth::new(header(0, 1_040_000), &[0.0; N_STATES]));
+        let mut next = Truth::new(header(1, 1_300_000), &[0.0; N_STATES]);
+        next.applied_from_tick = 0;
+        next.held = 1;
+        next.applied_mono_ns = 1_290_000;
+        a.on_truth(&next);
+        let records = a.flush();
+        assert_eq!(records.len(), 1);
+        assert!(records[0].held);
+        assert_eq!(records[0].loop_latency_us, 0.0);
+        assert!(a.hops.is_empty());
     }
 }

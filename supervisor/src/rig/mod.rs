@@ -101,6 +101,8 @@ pub enum RigError {
 pub struct RigOutcome {
     /// One record per finished tick, in order.
     pub records: Vec<TickRecord>,
+    /// The loop latency of each applied tick split at its hops.
+    pub hops: Vec<assemble::Hops>,
     /// Ctrl-C (or SIGTERM) ended the run early.
     pub interrupted: bool,
     /// A node died and the run ended early: which and how.
@@ -453,6 +455,7 @@ pub fn fly(
     let rest = recorder.assembler.flush();
     recorder.emit(rest, out);
     let incomplete = recorder.assembler.incomplete;
+    let hops = std::mem::take(&mut recorder.assembler.hops);
     let records = std::mem::take(&mut recorder.records);
     Flight::swap_jumps(&mut swaps, &records);
     drop((recorder, ticks, controls, injector, wakes, waiter, server));
@@ -463,6 +466,7 @@ pub fn fly(
     }
     Ok(RigOutcome {
         records,
+        hops,
         interrupted,
         fatal,
         node_exits,
