@@ -3,10 +3,15 @@
 //! swap. Every exit is kept as a [`NodeExit`] for the summary.
 
 use super::children::{self, NodeExit, NodeProcess};
-use super::{EXIT_GRACE, RigError, RigOptions};
+use super::{EXIT_GRACE, READY_TIMEOUT, RigError, RigOptions};
 use controller::Kind;
 use controller::runtime::Measurement as Source;
-use std::time::Duration;
+use iceoryx2::node::Node;
+use iceoryx2::prelude::EventId;
+use std::collections::HashSet;
+use std::time::{Duration, Instant};
+use wire::ports::{self, Transport};
+use wire::{Role, Waiter, WireError};
 
 /// How a controller process is started.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -185,5 +190,62 @@ impl Crew {
             self.exits.push(p.reap(EXIT_GRACE));
         }
         self.exits
+    }
+
+    /// Waits until the plant, the estimator and the first controller have announced that their
+    /// ports are open, one of them exits, a signal comes, or [`super::READY_TIMEOUT`] passes.
+    /// Returns the readiness events seen and, if not all came, what is missing and why (empty
+    /// when all came).
+    ///
+    /// # Errors
+    /// [`WireError`] if the wake event fails.
+    pub(crate) fn await_ready(
+        &mut self,
+        waiter: &Waiter,
+        node: &Node<Transport>,
+    ) -> Result<(HashSet<EventId>, Vec<String>), WireError> {
+        let started = Instant::now();
+        let mut ready: HashSet<EventId> = HashSet::new();
+        let wanted: Vec<(Role, EventId)> = [Role::Plant, Role::Estimator, Role::Controller]
+            .into_iter()
+            .map(|r| (r, r.ready_event_id()))
+            .collect();
+        let mut died: Vec<String> = Vec::new();
+        while ready.len() < wanted.len() && started.elapsed() < READY_TIMEOUT && died.is_empty() {
+            waiter.wait_events(
+                Duration::from_millis(50),
+                |ids: &[EventId]| -> Result<bool, WireError> {
+                    ready.extend(ids.iter().filter(|id| wanted.iter().any(|(_, w)| w == *id)));
+                    Ok(ready.len() == wanted.len())
+                },
+            )?;
+            for p in [
+                self.plant.as_mut(),
+                self.estimator.as_mut(),
+                self.active.process.as_mut(),
+            ]
+            .into_iter()
+            .flatten()
+            {
+                if let Some(status) = p.exited() {
+                    std::thread::sleep(Duration::from_millis(20));
+                    let why = p.last_error().map(|e| format!(": {e}")).unwrap_or_default();
+                    died.push(format!("{} exited ({status}){why}", p.name));
+                }
+            }
+            if ports::termination_requested(node) {
+                died.push("interrupted".into());
+            }
+        }
+        if ready.len() == wanted.len() {
+            return Ok((ready, Vec::new()));
+        }
+        let missing = wanted
+            .iter()
+            .filter(|(_, id)| !ready.contains(id))
+            .map(|(r, _)| r.as_str().to_owned())
+            .chain(died)
+            .collect();
+        Ok((ready, missing))
     }
 }

@@ -14,9 +14,9 @@ mod recorder;
 pub mod remote;
 pub mod swap;
 mod swapping;
+mod ticks;
 
 use crate::record::TickRecord;
-use crate::reference::TargetPath;
 use crate::setup::Setup;
 use crate::summary::SwapSummary;
 use assemble::Assembler;
@@ -28,7 +28,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::prelude::EventId;
 use recorder::Recorder;
 use remote::SwapServer;
-use std::collections::{HashMap, HashSet, VecDeque};
+use std::collections::{HashMap, VecDeque};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use wire::ports::{self, RECORDER_SUBSCRIBER_BUFFER, Transport, notify, send};
@@ -255,45 +255,8 @@ pub fn fly(
 
     // Tick 0 only when every node has its ports open.
     let started = Instant::now();
-    let mut ready: HashSet<EventId> = HashSet::new();
-    let wanted: Vec<(Role, EventId)> = [Role::Plant, Role::Estimator, Role::Controller]
-        .into_iter()
-        .map(|r| (r, r.ready_event_id()))
-        .collect();
-    let mut died: Vec<String> = Vec::new();
-    while ready.len() < wanted.len() && started.elapsed() < READY_TIMEOUT && died.is_empty() {
-        waiter.wait_events(
-            Duration::from_millis(50),
-            |ids: &[EventId]| -> Result<bool, WireError> {
-                ready.extend(ids.iter().filter(|id| wanted.iter().any(|(_, w)| w == *id)));
-                Ok(ready.len() == wanted.len())
-            },
-        )?;
-        for p in [
-            crew.plant.as_mut(),
-            crew.estimator.as_mut(),
-            crew.active.process.as_mut(),
-        ]
-        .into_iter()
-        .flatten()
-        {
-            if let Some(status) = p.exited() {
-                std::thread::sleep(Duration::from_millis(20));
-                let why = p.last_error().map(|e| format!(": {e}")).unwrap_or_default();
-                died.push(format!("{} exited ({status}){why}", p.name));
-            }
-        }
-        if ports::termination_requested(&node) {
-            died.push("interrupted".into());
-        }
-    }
-    if ready.len() < wanted.len() {
-        let missing: Vec<String> = wanted
-            .iter()
-            .filter(|(_, id)| !ready.contains(id))
-            .map(|(r, _)| r.as_str().to_owned())
-            .chain(died)
-            .collect();
+    let (ready, missing) = crew.await_ready(&waiter, &node)?;
+    if !missing.is_empty() {
         let _ = crew.finish();
         drop(server);
         drop(node);
@@ -335,88 +298,14 @@ pub fn fly(
     if opts.progress && f.keys.as_ref().is_some_and(keys::Keys::on_terminal) {
         eprintln!("{}", keys::help());
     }
-    let mut noise = setup.noise_source();
-    let mut target = TargetPath::default();
-    let n_ticks = cfg.ticks();
-    let clock = clock::Clock::start(cfg.ts_s, Duration::from_millis(20));
-    let flags = if opts.lockstep { TICK_FLAG_LOCKSTEP } else { 0 };
-    let mut interrupted = false;
-    let mut progress = crate::progress::Progress::new(opts.progress, n_ticks);
-    let t_start = Instant::now();
-    let mut last_sent: Option<u64> = None;
-    for k in 0..n_ticks {
-        if ports::termination_requested(&node) || f.stop_key {
-            interrupted = true;
-            break;
-        }
-        let t = k as f64 * cfg.ts_s;
-        let reference = cfg.reference.at(t);
-        let tn = noise.draw();
-        let jitter_us = if opts.lockstep {
-            0.0
-        } else {
-            let late = clock.wait_for(k);
-            f.recorder.drain(out)?;
-            if let Some(prev) = k.checked_sub(1) {
-                f.judge_shadow(prev);
-            }
-            late
-        };
-        // A node that died is noticed here, within one tick (waitpid without blocking).
-        f.handle_deaths(k, out);
-        if f.fatal.is_none() {
-            f.kill_faults(k, out);
-        }
-        if f.fatal.is_some() {
-            break;
-        }
-        f.start_restarts(k, out)?;
-        f.swap_step(k, out)?;
-        f.crew.reap_retired();
-        let mut tick = Tick::new(SampleHeader::new(k, t, opts.run_token), f.crew.active.id);
-        tick.shadow_controller_id = f.shadow_id();
-        tick.reference_body_ftps = reference;
-        tick.measurement_noise_ftps = tn.v_ftps;
-        let n_w = tn.w.len().min(wire::MAX_STATES);
-        tick.process_noise[..n_w].copy_from_slice(&tn.w[..n_w]);
-        tick.process_noise_len = n_w as u32;
-        tick.flags = flags | faults::tick_flags(&cfg.faults, k, cfg.ts_s);
-        tick.header.stamp();
-        send(&ticks, tick)?;
-        // Only the plant acts on a tick; the estimator and the controllers are woken by the
-        // plant's notification after it (the tick is in their queues by then). Two syscalls
-        // fewer per tick: 60 s lockstep LQGI went from 12–15k to 19–22k ticks/s here.
-        notify(&f.wakes.plant, Topic::Tick)?;
-        f.inject_nan(k)?;
-        last_sent = Some(k);
-        f.recorder
-            .assembler
-            .on_tick(&tick, target.position_world_ft(), jitter_us);
-        target.advance(reference, cfg.ts_s);
-        if opts.lockstep {
-            f.wait_lockstep(k, tick.drops_measurement(), out)?;
-            f.judge_shadow(k);
-        } else {
-            // Take in what arrived; the clock sleeps (precisely) until the next deadline. An
-            // event wait is not used here: its timeout has the kernel's tick granularity.
-            f.recorder.drain(out)?;
-        }
-        progress.update(k, f.recorder.records.last(), &f.recorder.records);
-    }
-    let wall_time_s = t_start.elapsed().as_secs_f64();
-    progress.finish();
-    let end_tick = last_sent.map_or(0, |t| t + 1);
-    if !opts.lockstep && !interrupted && last_sent.is_some() {
-        // The last tick's command has until the next deadline, like every other tick's: a stop
-        // order sent earlier would make the plant hold it (a false deadline miss).
-        clock.wait_for(end_tick);
-        f.recorder.drain(out)?;
-    }
+    let flown = f.fly_ticks(&node, &ticks, out)?;
+    let (interrupted, wall_time_s, end_tick) =
+        (flown.interrupted, flown.wall_time_s, flown.end_tick);
     f.end_swaps(end_tick, out);
 
     // Stop order: the plant answers with the Truth that finishes the last record.
     let mut stop = Tick::new(SampleHeader::new(end_tick, 0.0, opts.run_token), 1);
-    stop.flags = TICK_FLAG_STOP | flags;
+    stop.flags = TICK_FLAG_STOP | if opts.lockstep { TICK_FLAG_LOCKSTEP } else { 0 };
     send(&ticks, stop)?;
     f.wakes.all(Topic::Tick)?;
     let wanted_final = stop.header.tick;
