@@ -128,10 +128,15 @@ fn fly(args: &Args) -> Result<(), String> {
     let mut reference: Option<Tick> = None;
     let mut truth: Option<Truth> = None;
     let mut last: Option<u64> = None;
+    // In real time the next tick's time is known: sleep until shortly before it, then poll
+    // (a cold wake from a blocking wait costs over 100 µs on a small machine).
+    let mut schedule = wire::TickSchedule::default();
     loop {
         let mut stop = false;
-        ep.wait(
+        ep.wait_expecting(
             Duration::from_millis(50),
+            schedule.next_due_ns(),
+            (wire::anticipate::LEAD, wire::anticipate::GRACE),
             || -> Result<bool, wire::WireError> {
                 while let Some(c) = receive_next(&controls)? {
                     let mine = c.controller_id == args.id || c.controller_id == 0;
@@ -142,6 +147,7 @@ fn fly(args: &Args) -> Result<(), String> {
                 while let Some(t) = receive_next(&ticks)? {
                     if t.header.run_token == args.token && t.is_finite() {
                         stop |= t.is_stop();
+                        schedule.observe(&t);
                         reference = Some(t);
                     }
                 }
