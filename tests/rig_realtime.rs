@@ -3,7 +3,9 @@
 
 mod common;
 
-use common::{assert_no_stale_resources, helirig, helirig_command, scratch, summary, text};
+use common::{
+    RunFiles, assert_no_stale_resources, helirig, helirig_command, scratch, summary, text,
+};
 use std::time::Duration;
 
 #[test]
@@ -104,4 +106,63 @@ fn ctrl_c_to_the_supervisor_leaves_a_complete_recording_and_no_resources() {
 #[test]
 fn ctrl_c_to_the_whole_process_group_leaves_a_complete_recording_and_no_resources() {
     interrupt("sigint-group", true);
+}
+
+#[test]
+fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
+    let dir = scratch("sigkill");
+    let registry = dir.join("runs");
+    let files = RunFiles::new(&dir, "sigkill");
+    let mut child = helirig_command(&files.run_args(&["--duration", "60"]))
+        .env("HELIRIG_RUN_DIR", &registry)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let started = std::time::Instant::now();
+    while std::fs::metadata(&files.record).map_or(0, |m| m.len()) < 20_000
+        && started.elapsed() < Duration::from_secs(30)
+    {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    // SIGKILL to the supervisor alone: nothing of it runs to clean up.
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reaped");
+    let run = wire::RunConfig::new(wire::RunId::new(&files.run_id).expect("id"));
+    // Its children see their parent gone and exit (iceoryx2 may clean the dead supervisor's
+    // node as they go); the run's domain segment stays.
+    let mut census = run.node_census().expect("census");
+    for _ in 0..100 {
+        if census.alive == 0 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+        census = run.node_census().expect("census");
+    }
+    assert_eq!(census.alive, 0, "{census:?}");
+    assert!(
+        !common::shared_memory_of(&files.run_id).is_empty(),
+        "a killed supervisor leaves its domain segment"
+    );
+    assert!(
+        registry.join(&files.run_id).exists(),
+        "its registry entry stays"
+    );
+
+    // The next run (any run with the same registry) closes the dead run's domain first.
+    let next = RunFiles::new(&dir, "after-sigkill");
+    let out = helirig_command(&next.run_args(&["--lockstep", "--duration", "0.5"]))
+        .env("HELIRIG_RUN_DIR", &registry)
+        .output()
+        .expect("next run");
+    assert!(out.status.success(), "{}", text(&out));
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains(&format!("killed supervisor of run {}", files.run_id)),
+        "{said}"
+    );
+    assert_no_stale_resources(&files.run_id);
+    assert!(
+        !registry.join(&files.run_id).exists(),
+        "its registry entry is gone"
+    );
 }

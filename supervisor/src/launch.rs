@@ -87,6 +87,9 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
     if req.config.controller.command.is_none() {
         setup.design(req.config.controller.kind)?;
     }
+    for id in crate::registry::lookup().cleaned {
+        eprintln!("helirig: removed what the killed supervisor of run {id} left in iceoryx2");
+    }
     let run = wire::RunConfig::new(match &req.run_id {
         Some(id) => RunId::new(id).map_err(rig::RigError::from)?,
         None => RunId::generate(),

@@ -136,20 +136,25 @@ pub fn assert_no_stale_resources(run_id: &str) {
         services.is_empty(),
         "run {run_id}: services left: {services:?}"
     );
-    // The domain's own management segment, which iceoryx2 never removes by itself: the
-    // supervisor removes it through iceoryx2 when no node is left. Only looked at here.
-    let prefix = run.prefix();
-    let left: Vec<String> = std::fs::read_dir("/dev/shm")
+    let left = shared_memory_of(run_id);
+    assert!(
+        left.is_empty(),
+        "run {run_id}: shared memory left: {left:?}"
+    );
+}
+
+/// The run's files in /dev/shm: after a clean end none, not even the domain's own management
+/// segment, which iceoryx2 never removes by itself (the supervisor removes it through iceoryx2
+/// when no node is left). Only looked at here, never removed by hand.
+pub fn shared_memory_of(run_id: &str) -> Vec<String> {
+    let prefix = wire::RunConfig::new(wire::RunId::new(run_id).expect("run id")).prefix();
+    std::fs::read_dir("/dev/shm")
         .map(|d| {
             d.filter_map(|e| e.ok()?.file_name().into_string().ok())
                 .filter(|n| n.starts_with(&prefix))
                 .collect()
         })
-        .unwrap_or_default();
-    assert!(
-        left.is_empty(),
-        "run {run_id}: shared memory left: {left:?}"
-    );
+        .unwrap_or_default()
 }
 
 /// Output of a command as text, for messages.

@@ -175,8 +175,10 @@ impl RunConfig {
         }
         let config = self.iceoryx2_config()?;
         // SAFETY: iceoryx2 requires that no process uses this domain. The domain is this run's
-        // own prefix, its supervisor calls this after reaping every node process it started, and
-        // the census just above found no node (alive, dead or in creation) left in it.
+        // own prefix; this is called by its supervisor after reaping every node process it
+        // started, or by a later helirig process after that supervisor is gone (its registry
+        // entry's pid is dead, and its children exit when they see their parent gone); and the
+        // census just above found no node (alive, dead or in creation) left in it.
         #[allow(unsafe_code)]
         let removed =
             unsafe { iceoryx2::testing::remove_global_mgmt_segment::<Transport>(&config) };
