@@ -208,3 +208,49 @@ fn a_foreign_command_publisher_is_rejected_and_counted() {
     assert!(s["max_abs_input_rad"]["lat"].as_f64().expect("lat") < 0.5);
     assert_no_stale_resources(run_id);
 }
+
+#[test]
+fn a_stalled_plant_holds_and_loses_no_record() {
+    let _machine = common::alone();
+    let dir = scratch("fault-stall");
+    let files = RunFiles::new(&dir, "stall");
+    let mut rig = helirig_command(&files.run_args(&["--duration", "3"]))
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .expect("rig starts");
+    let started = std::time::Instant::now();
+    while std::fs::metadata(&files.record).map_or(0, |m| m.len()) < 20_000
+        && started.elapsed() < std::time::Duration::from_secs(30)
+    {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // The plant of this run, found through its command line (the run id is in it).
+    let pgrep = std::process::Command::new("pgrep")
+        .args(["-f", &format!("node plant --run {} ", files.run_id)])
+        .output()
+        .expect("pgrep");
+    let pid = String::from_utf8_lossy(&pgrep.stdout)
+        .split_whitespace()
+        .next()
+        .map(str::to_owned)
+        .expect("the plant's pid");
+    // 100 ms without the CPU: about ten ticks queue up for it.
+    let signal = |sig: &str| {
+        let ok = std::process::Command::new("kill")
+            .args([sig, &pid])
+            .status()
+            .expect("kill");
+        assert!(ok.success(), "kill {sig} {pid}");
+    };
+    signal("-STOP");
+    std::thread::sleep(std::time::Duration::from_millis(100));
+    signal("-CONT");
+    let status = rig.wait().expect("rig ends");
+    assert!(status.success(), "{status}");
+    let s = summary(&files.summary);
+    assert_eq!(s["ticks"], 300, "every tick recorded: {s}");
+    assert!(s["held_ticks"].as_u64().expect("held") >= 1, "{s}");
+    let (_, records) = supervisor::recording::read(&files.record).expect("recording reads");
+    assert!(records.iter().enumerate().all(|(k, r)| r.tick == k as u64));
+    assert_no_stale_resources(&files.run_id);
+}

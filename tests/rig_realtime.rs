@@ -22,7 +22,7 @@ fn short_real_time_run_completes_and_reports_its_timing() {
     ]);
     assert!(out.status.success(), "{}", text(&out));
     let s = summary(&sum);
-    assert_eq!(s["ticks"], 300);
+    assert_eq!(s["ticks"], 300, "every tick recorded: {s}\n{}", text(&out));
     assert_eq!(s["mode"], "real_time");
     for key in ["loop_latency_us", "tick_jitter_us"] {
         for p in ["p50", "p99", "max"] {

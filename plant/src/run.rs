@@ -5,7 +5,7 @@ use crate::node::{CommandOutcome, PlantCounters, PlantNode};
 use core::time::Duration;
 use iceoryx2::prelude::EventId;
 use wire::anticipate::{GRACE, LEAD};
-use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
+use wire::ports::{notify, receive_next, send};
 use wire::{
     APPLIED_EVENT, Command, Endpoint, ExitReason, Measurement, Role, RunConfig, Tick, TickSchedule,
     Topic, Truth, WireError,
@@ -17,6 +17,12 @@ pub const POLL_TIMEOUT: Duration = Duration::from_millis(50);
 /// Commands queued per subscriber: several controllers publish on the command service.
 pub const COMMAND_BUFFER: usize = 32;
 
+/// Ticks queued for the plant. A tick that overflows this queue is a tick the plant never
+/// steps, so its record is lost; with 16 (160 ms at 100 Hz) a stalled plant catches up by
+/// holding (deadline misses, every tick recorded) instead. The other nodes' queues stay short:
+/// what they miss makes a record incomplete, not lost.
+pub const TICK_BUFFER: usize = 16;
+
 /// Runs the plant node until the stop order, a signal, or the parent's death.
 ///
 /// # Errors
@@ -27,7 +33,7 @@ pub fn run(
     spin: Duration,
 ) -> Result<(ExitReason, PlantCounters), WireError> {
     let ep = Endpoint::open(run, Role::Plant, "plant", spin)?;
-    let ticks = ep.subscriber::<Tick>(NODE_SUBSCRIBER_BUFFER)?;
+    let ticks = ep.subscriber::<Tick>(TICK_BUFFER)?;
     let commands = ep.subscriber::<Command>(COMMAND_BUFFER)?;
     let measurements = ep.publisher::<Measurement>()?;
     let truths = ep.publisher::<Truth>()?;
