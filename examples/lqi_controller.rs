@@ -136,7 +136,6 @@ fn fly(args: &Args) -> Result<(), String> {
         ep.wait_expecting(
             Duration::from_millis(50),
             schedule.next_due_ns(),
-            (wire::anticipate::LEAD, wire::anticipate::GRACE),
             || -> Result<bool, wire::WireError> {
                 while let Some(c) = receive_next(&controls)? {
                     let mine = c.controller_id == args.id || c.controller_id == 0;

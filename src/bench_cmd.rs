@@ -3,7 +3,6 @@
 use crate::FlightArgs;
 use anyhow::Result;
 use supervisor::bench::BenchPlan;
-use supervisor::viz::Sink;
 
 #[derive(clap::Args)]
 pub(crate) struct BenchArgs {
@@ -29,17 +28,7 @@ pub(crate) struct BenchArgs {
 pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
     let mut config = args.flight.config()?;
     config.controller.kind = crate::parse_kind(&args.controller)?;
-    let base = supervisor::launch::RunRequest {
-        config,
-        lockstep: true,
-        summary_json: None,
-        record: None,
-        progress: false,
-        keys: false,
-        exe: std::env::current_exe()?,
-        sink: Sink::Off,
-        run_id: None,
-    };
+    let base = supervisor::launch::RunRequest::unattended(config, std::env::current_exe()?);
     let plan = BenchPlan {
         design_repeats: args.design_repeats,
         lockstep_s: args.lockstep_s,

@@ -22,17 +22,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<()> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create", dir.display()))?;
     }
-    let base = supervisor::launch::RunRequest {
-        config,
-        lockstep: true,
-        summary_json: None,
-        record: None,
-        progress: false,
-        keys: false,
-        exe: std::env::current_exe()?,
-        sink: Sink::Off,
-        run_id: None,
-    };
+    let base = supervisor::launch::RunRequest::unattended(config, std::env::current_exe()?);
     let rows = supervisor::compare::compare(&base, |kind| match &args.save_dir {
         Some(dir) => Sink::Save(dir.join(format!("{}.rrd", kind.name()))),
         None => Sink::Off,

@@ -218,12 +218,7 @@ fn a_stalled_plant_holds_and_loses_no_record() {
         .stdout(std::process::Stdio::null())
         .spawn()
         .expect("rig starts");
-    let started = std::time::Instant::now();
-    while std::fs::metadata(&files.record).map_or(0, |m| m.len()) < 20_000
-        && started.elapsed() < std::time::Duration::from_secs(30)
-    {
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    common::wait_for_recording(&files.record);
     // The plant of this run, found through its command line (the run id is in it).
     let pgrep = std::process::Command::new("pgrep")
         .args(["-f", &format!("node plant --run {} ", files.run_id)])

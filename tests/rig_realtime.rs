@@ -64,12 +64,7 @@ fn interrupt(name: &str, whole_group: bool) {
     cmd.process_group(0).stdout(std::process::Stdio::null());
     let mut child = cmd.spawn().expect("spawn");
     // Wait until ticks flow (the recording grows), then interrupt.
-    let started = std::time::Instant::now();
-    while std::fs::metadata(&rec).map_or(0, |m| m.len()) < 20_000
-        && started.elapsed() < Duration::from_secs(30)
-    {
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    common::wait_for_recording(&rec);
     let target = if whole_group {
         format!("-{}", child.id())
     } else {
@@ -118,12 +113,7 @@ fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
         .stdout(std::process::Stdio::null())
         .spawn()
         .expect("spawn");
-    let started = std::time::Instant::now();
-    while std::fs::metadata(&files.record).map_or(0, |m| m.len()) < 20_000
-        && started.elapsed() < Duration::from_secs(30)
-    {
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    common::wait_for_recording(&files.record);
     // SIGKILL to the supervisor alone: nothing of it runs to clean up.
     child.kill().expect("SIGKILL");
     child.wait().expect("reaped");

@@ -4,7 +4,6 @@
 use crate::node::{ControllerCounters, ControllerNode};
 use crate::runtime::Measurement as Source;
 use core::time::Duration;
-use wire::anticipate::{GRACE, LEAD};
 use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
 use wire::{
     Command, Control, ControlKind, Endpoint, Estimate, ExitReason, Measurement, Role, RunConfig,
@@ -40,55 +39,50 @@ pub fn run(
         let mut stopped = false;
         // The inputs of command k+1 come right after tick k+1, and when that is due is known.
         let due = schedule.next_due_ns();
-        ep.wait_expecting(
-            POLL_TIMEOUT,
-            due,
-            (LEAD, GRACE),
-            || -> Result<bool, WireError> {
-                // A Stop addressed to this controller (or to all, id 0) with the run's token.
-                while let Some(c) = receive_next(&controls)? {
-                    let addressed = c.controller_id == id || c.controller_id == 0;
-                    if addressed
-                        && c.header.run_token == logic.run_token()
-                        && c.kind() == Some(ControlKind::Stop)
-                    {
-                        stopped = true;
-                        return Ok(true);
-                    }
+        ep.wait_expecting(POLL_TIMEOUT, due, || -> Result<bool, WireError> {
+            // A Stop addressed to this controller (or to all, id 0) with the run's token.
+            while let Some(c) = receive_next(&controls)? {
+                let addressed = c.controller_id == id || c.controller_id == 0;
+                if addressed
+                    && c.header.run_token == logic.run_token()
+                    && c.kind() == Some(ControlKind::Stop)
+                {
+                    stopped = true;
+                    return Ok(true);
                 }
-                while let Some(t) = receive_next(&ticks)? {
-                    if t.is_stop() && t.header.run_token == logic.run_token() {
-                        stopped = true;
-                        return Ok(true);
-                    }
-                    schedule.observe(&t);
-                    logic.on_tick(&t);
+            }
+            while let Some(t) = receive_next(&ticks)? {
+                if t.is_stop() && t.header.run_token == logic.run_token() {
+                    stopped = true;
+                    return Ok(true);
                 }
-                // Only the measurement this design uses is handled; the others are drained.
-                while let Some(x) = receive_next(&truths)? {
-                    if source == Source::TrueState || logic.tracking() {
-                        logic.on_truth(&x);
-                    }
+                schedule.observe(&t);
+                logic.on_tick(&t);
+            }
+            // Only the measurement this design uses is handled; the others are drained.
+            while let Some(x) = receive_next(&truths)? {
+                if source == Source::TrueState || logic.tracking() {
+                    logic.on_truth(&x);
                 }
-                while let Some(e) = receive_next(&estimates)? {
-                    if source == Source::Estimate {
-                        logic.on_estimate(&e);
-                    }
+            }
+            while let Some(e) = receive_next(&estimates)? {
+                if source == Source::Estimate {
+                    logic.on_estimate(&e);
                 }
-                while let Some(m) = receive_next(&measurements)? {
-                    if source == Source::Outputs {
-                        logic.on_measurement(&m);
-                    }
+            }
+            while let Some(m) = receive_next(&measurements)? {
+                if source == Source::Outputs {
+                    logic.on_measurement(&m);
                 }
-                let Some(c) = logic.try_command() else {
-                    return Ok(false);
-                };
-                send(&commands, c)?;
-                // The supervisor records commands when the plant reports them applied.
-                notify(&wake_plant, Topic::Command)?;
-                Ok(true)
-            },
-        )?;
+            }
+            let Some(c) = logic.try_command() else {
+                return Ok(false);
+            };
+            send(&commands, c)?;
+            // The supervisor records commands when the plant reports them applied.
+            notify(&wake_plant, Topic::Command)?;
+            Ok(true)
+        })?;
         if stopped {
             return Ok((ExitReason::Stopped, logic.counters()));
         }

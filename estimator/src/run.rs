@@ -3,7 +3,6 @@
 
 use crate::node::{EstimatorCounters, EstimatorNode};
 use core::time::Duration;
-use wire::anticipate::{GRACE, LEAD};
 use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
 use wire::{
     Command, Endpoint, Estimate, ExitReason, Measurement, Role, RunConfig, Tick, TickSchedule,
@@ -35,48 +34,43 @@ pub fn run(
         let mut stopped = false;
         // Measurement k+1 comes right after tick k+1, and when that is due is known.
         let due = schedule.next_due_ns();
-        ep.wait_expecting(
-            POLL_TIMEOUT,
-            due,
-            (LEAD, GRACE),
-            || -> Result<bool, WireError> {
-                // Tick and Command samples are drained again after each measurement is received:
-                // Command k−1 is sent before Measurement k, so it is queued by then.
-                let drain = |logic: &mut EstimatorNode,
-                             schedule: &mut TickSchedule|
-                 -> Result<bool, WireError> {
-                    while let Some(t) = receive_next(&ticks)? {
-                        if t.is_stop() && t.header.run_token == logic.run_token() {
-                            return Ok(true);
-                        }
-                        schedule.observe(&t);
-                        logic.on_tick(&t);
+        ep.wait_expecting(POLL_TIMEOUT, due, || -> Result<bool, WireError> {
+            // Tick and Command samples are drained again after each measurement is received:
+            // Command k−1 is sent before Measurement k, so it is queued by then.
+            let drain = |logic: &mut EstimatorNode,
+                         schedule: &mut TickSchedule|
+             -> Result<bool, WireError> {
+                while let Some(t) = receive_next(&ticks)? {
+                    if t.is_stop() && t.header.run_token == logic.run_token() {
+                        return Ok(true);
                     }
-                    while let Some(c) = receive_next(&commands)? {
-                        logic.on_command(&c);
-                    }
-                    Ok(false)
-                };
+                    schedule.observe(&t);
+                    logic.on_tick(&t);
+                }
+                while let Some(c) = receive_next(&commands)? {
+                    logic.on_command(&c);
+                }
+                Ok(false)
+            };
+            if drain(&mut logic, &mut schedule)? {
+                stopped = true;
+                return Ok(true);
+            }
+            let mut progress = false;
+            while let Some(m) = receive_next(&measurements)? {
                 if drain(&mut logic, &mut schedule)? {
                     stopped = true;
                     return Ok(true);
                 }
-                let mut progress = false;
-                while let Some(m) = receive_next(&measurements)? {
-                    if drain(&mut logic, &mut schedule)? {
-                        stopped = true;
-                        return Ok(true);
-                    }
-                    if let Some(e) = logic.on_measurement(&m) {
-                        send(&estimates, e)?;
-                        notify(&wake_controller, Topic::Estimate)?;
-                        notify(&wake_supervisor, Topic::Estimate)?;
-                        progress = true;
-                    }
+                if let Some(e) = logic.on_measurement(&m) {
+                    send(&estimates, e)?;
+                    notify(&wake_controller, Topic::Estimate)?;
+                    notify(&wake_supervisor, Topic::Estimate)?;
+                    progress = true;
                 }
-                Ok(progress)
-            },
-        )?;
+            }
+            Ok(progress)
+        })?;
         if stopped {
             return Ok((ExitReason::Stopped, logic.counters()));
         }

@@ -4,7 +4,6 @@
 use crate::node::{CommandOutcome, PlantCounters, PlantNode};
 use core::time::Duration;
 use iceoryx2::prelude::EventId;
-use wire::anticipate::{GRACE, LEAD};
 use wire::ports::{notify, receive_next, send};
 use wire::{
     APPLIED_EVENT, Command, Endpoint, ExitReason, Measurement, Role, RunConfig, Tick, TickSchedule,
@@ -50,50 +49,43 @@ pub fn run(
             Some(_) => None,
             None => schedule.next_due_ns(),
         };
-        ep.wait_expecting(
-            POLL_TIMEOUT,
-            due,
-            (LEAD, GRACE),
-            || -> Result<bool, WireError> {
-                let mut progress = false;
-                // Commands are drained before each tick is handled: one that arrived before the
-                // next tick is applied, not counted as a deadline miss.
-                let drain_commands = |logic: &mut PlantNode| -> Result<bool, WireError> {
-                    let mut applied = false;
-                    while let Some(c) = receive_next(&commands)? {
-                        if let CommandOutcome::Applied(_) =
-                            logic.on_command(&c, wire::mono_now_ns())
-                        {
-                            ep.notify_supervisor(EventId::new(APPLIED_EVENT))?;
-                            applied = true;
-                        }
-                    }
-                    Ok(applied)
-                };
-                progress |= drain_commands(&mut logic)?;
-                while let Some(t) = receive_next(&ticks)? {
-                    progress |= drain_commands(&mut logic)?;
-                    // The stop order is honored only with the run's token (a foreign STOP is ignored).
-                    if t.is_stop() && t.header.run_token == logic.run_token() {
-                        stop = Some(t);
-                        return Ok(true);
-                    }
-                    schedule.observe(&t);
-                    if let Some((m, truth)) = logic.on_tick(&t, wire::mono_now_ns()) {
-                        // Fault injection: a dropped measurement is never published.
-                        if !t.drops_measurement() {
-                            send(&measurements, m)?;
-                        }
-                        send(&truths, truth)?;
-                        notify(&wake_estimator, Topic::Measurement)?;
-                        notify(&wake_controller, Topic::Measurement)?;
-                        // The supervisor is woken by the APPLIED event of this tick, not by its truth.
-                        progress = true;
+        ep.wait_expecting(POLL_TIMEOUT, due, || -> Result<bool, WireError> {
+            let mut progress = false;
+            // Commands are drained before each tick is handled: one that arrived before the
+            // next tick is applied, not counted as a deadline miss.
+            let drain_commands = |logic: &mut PlantNode| -> Result<bool, WireError> {
+                let mut applied = false;
+                while let Some(c) = receive_next(&commands)? {
+                    if let CommandOutcome::Applied(_) = logic.on_command(&c, wire::mono_now_ns()) {
+                        ep.notify_supervisor(EventId::new(APPLIED_EVENT))?;
+                        applied = true;
                     }
                 }
-                Ok(progress)
-            },
-        )?;
+                Ok(applied)
+            };
+            progress |= drain_commands(&mut logic)?;
+            while let Some(t) = receive_next(&ticks)? {
+                progress |= drain_commands(&mut logic)?;
+                // The stop order is honored only with the run's token (a foreign STOP is ignored).
+                if t.is_stop() && t.header.run_token == logic.run_token() {
+                    stop = Some(t);
+                    return Ok(true);
+                }
+                schedule.observe(&t);
+                if let Some((m, truth)) = logic.on_tick(&t, wire::mono_now_ns()) {
+                    // Fault injection: a dropped measurement is never published.
+                    if !t.drops_measurement() {
+                        send(&measurements, m)?;
+                    }
+                    send(&truths, truth)?;
+                    notify(&wake_estimator, Topic::Measurement)?;
+                    notify(&wake_controller, Topic::Measurement)?;
+                    // The supervisor is woken by the APPLIED event of this tick, not by its truth.
+                    progress = true;
+                }
+            }
+            Ok(progress)
+        })?;
         if let Some(t) = stop {
             send(
                 &truths,

@@ -93,7 +93,8 @@ fn design_time(
     })
 }
 
-/// Runs the benchmark for `base`'s scenario and controller.
+/// Runs the benchmark for `base`'s scenario and controller (the loop runs unattended,
+/// [`RunRequest::unattended`]).
 ///
 /// # Errors
 /// [`LaunchError`] if a design or a run fails.
@@ -120,13 +121,8 @@ pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchEr
     let records = inproc::fly(&setup, kind, ticks)?;
     let in_process_ticks_per_s = records.len() as f64 / t.elapsed().as_secs_f64();
 
-    let mut req = base.clone();
+    let mut req = RunRequest::unattended(base.config.clone(), base.exe.clone());
     req.config.duration_s = plan.lockstep_s;
-    req.lockstep = true;
-    req.keys = false;
-    req.progress = false;
-    req.summary_json = None;
-    req.record = None;
     let lockstep = launch::run(&req)?.summary;
 
     req.config.duration_s = plan.real_time_s;

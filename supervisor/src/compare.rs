@@ -62,8 +62,8 @@ fn largest(i: &Inputs) -> f64 {
         .fold(0.0, |m, v| m.max(v.abs()))
 }
 
-/// Flies `base` once per design in [`Kind::ALL`], in lockstep, with `save` naming each run's
-/// Rerun recording (or none).
+/// Flies `base`'s scenario once per design in [`Kind::ALL`], unattended
+/// ([`RunRequest::unattended`]), with `sink` naming each run's Rerun stream.
 ///
 /// # Errors
 /// The first [`LaunchError`]: a design that cannot be built or a run that fails.
@@ -73,15 +73,10 @@ pub fn compare(
 ) -> Result<Vec<CompareRow>, LaunchError> {
     let mut rows = Vec::with_capacity(Kind::ALL.len());
     for kind in Kind::ALL {
-        let mut req = base.clone();
+        let mut req = RunRequest::unattended(base.config.clone(), base.exe.clone());
         req.config.controller.kind = kind;
         req.config.controller.command = None;
         req.config.swaps.clear();
-        req.lockstep = true;
-        req.keys = false;
-        req.progress = false;
-        req.summary_json = None;
-        req.record = None;
         req.sink = sink(kind);
         let report = launch::run(&req)?;
         let summary = report.summary;

@@ -34,6 +34,24 @@ pub struct RunRequest {
     pub run_id: Option<String>,
 }
 
+impl RunRequest {
+    /// A run nobody watches (`helirig compare`, `helirig bench`): lockstep, no progress line,
+    /// no keys, no summary or recording file, no Rerun stream.
+    pub fn unattended(config: RunConfig, exe: PathBuf) -> Self {
+        Self {
+            config,
+            lockstep: true,
+            summary_json: None,
+            record: None,
+            progress: false,
+            keys: false,
+            exe,
+            sink: viz::Sink::Off,
+            run_id: None,
+        }
+    }
+}
+
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
 pub enum LaunchError {

@@ -116,6 +116,17 @@ pub fn helirig_command(args: &[&str]) -> Command {
     c
 }
 
+/// Waits until ticks flow in a started run: its `--record` file has grown past about 50
+/// ticks (or 30 s have passed, and the test's own assertions then say what is wrong).
+pub fn wait_for_recording(record: &std::path::Path) {
+    let started = std::time::Instant::now();
+    while std::fs::metadata(record).map_or(0, |m| m.len()) < 20_000
+        && started.elapsed() < std::time::Duration::from_secs(30)
+    {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
 /// Parses a summary JSON file.
 pub fn summary(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("summary written"))

@@ -138,7 +138,8 @@ impl Endpoint {
         self.waiter.wait(timeout, poll)
     }
 
-    /// [`Waiter::wait_expecting`] on this node's wake event.
+    /// [`Waiter::wait_expecting`] on this node's wake event, polling from
+    /// [`crate::anticipate::LEAD`] before `due_ns` to [`crate::anticipate::GRACE`] after it.
     ///
     /// # Errors
     /// As [`Waiter::wait`].
@@ -146,9 +147,9 @@ impl Endpoint {
         &self,
         timeout: Duration,
         due_ns: Option<u64>,
-        window: (Duration, Duration),
         poll: impl FnMut() -> Result<bool, E>,
     ) -> Result<bool, E> {
+        let window = (crate::anticipate::LEAD, crate::anticipate::GRACE);
         self.waiter.wait_expecting(timeout, due_ns, window, poll)
     }
 

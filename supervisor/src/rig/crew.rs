@@ -163,20 +163,22 @@ impl Crew {
         }
     }
 
-    /// Whether a running process of the loop (plant, estimator, active controller) has exited.
-    pub fn any_exited(&mut self) -> bool {
-        let mut dead = false;
-        for p in [
+    /// The loop's running processes: plant, estimator, active controller (those that are up).
+    fn loop_processes(&mut self) -> impl Iterator<Item = &mut NodeProcess> {
+        [
             self.plant.as_mut(),
             self.estimator.as_mut(),
             self.active.process.as_mut(),
         ]
         .into_iter()
         .flatten()
-        {
-            dead |= p.exited().is_some();
-        }
-        dead
+    }
+
+    /// Whether a running process of the loop (plant, estimator, active controller) has exited.
+    pub fn any_exited(&mut self) -> bool {
+        // Every process is asked (`exited` reaps), not only up to the first dead one.
+        self.loop_processes()
+            .fold(false, |dead, p| p.exited().is_some() | dead)
     }
 
     /// Stops and reaps every process left.
@@ -219,14 +221,7 @@ impl Crew {
                     Ok(ready.len() == wanted.len())
                 },
             )?;
-            for p in [
-                self.plant.as_mut(),
-                self.estimator.as_mut(),
-                self.active.process.as_mut(),
-            ]
-            .into_iter()
-            .flatten()
-            {
+            for p in self.loop_processes() {
                 if let Some(status) = p.exited() {
                     std::thread::sleep(Duration::from_millis(20));
                     let why = p.last_error().map(|e| format!(": {e}")).unwrap_or_default();

@@ -218,6 +218,17 @@ impl Flight<'_> {
     }
 
     fn wait_ready(&mut self, role: Role, out: Out<'_>) -> Result<(), RigError> {
+        self.wait_ready_event(role, out, |f| f.crew.any_exited())
+    }
+
+    /// Waits (taking in samples meanwhile) until node `role`'s readiness event has been seen,
+    /// `gone(self)` says the process it waits for has exited, or [`READY_TIMEOUT`] passes.
+    pub(crate) fn wait_ready_event(
+        &mut self,
+        role: Role,
+        out: Out<'_>,
+        gone: impl Fn(&mut Self) -> bool,
+    ) -> Result<(), RigError> {
         let wanted = role.ready_event_id();
         let started = Instant::now();
         while started.elapsed() < READY_TIMEOUT {
@@ -230,7 +241,7 @@ impl Flight<'_> {
                     Ok(seen.contains(&wanted))
                 },
             )?;
-            if up || self.crew.any_exited() {
+            if up || gone(self) {
                 return Ok(());
             }
         }

@@ -2,16 +2,16 @@
 //! terminal's keys are queued and run one at a time — design on a thread, start the process,
 //! shadow until consistent, flip the active id — or refused with the reason.
 
+use super::RigError;
 use super::crew::{self, Launch};
 use super::flight::{Flight, Out};
 use super::keys::{KeyAction, Keys};
 use super::swap::{Origin, Phase, Swap, SwapOrder, jump_at};
-use super::{READY_TIMEOUT, RigError};
 use crate::summary::SwapSummary;
 use controller::Kind;
 use controller::runtime::Measurement as Source;
 use iceoryx2::prelude::EventId;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 use wire::ports::{notify, send};
 use wire::{Control, ControlKind, Role, SampleHeader, SwapResponse, Topic};
 
@@ -178,30 +178,14 @@ impl Flight<'_> {
     }
 
     /// Lockstep: the ticks pause until the new controller has opened its ports (its readiness
-    /// event), it exits, or [`READY_TIMEOUT`] passes; it answers from the next tick on.
+    /// event), it exits, or [`super::READY_TIMEOUT`] passes; it answers from the next tick on.
     fn wait_shadow_up(&mut self, out: Out<'_>) -> Result<(), RigError> {
-        let wanted = Role::Controller.ready_event_id();
-        let started = Instant::now();
-        while started.elapsed() < READY_TIMEOUT {
-            let (rec, seen) = (&mut self.recorder, &mut self.ready_seen);
-            let up = self.waiter.wait_events(
-                Duration::from_millis(50),
-                |ids: &[EventId]| -> Result<bool, RigError> {
-                    seen.extend(ids.iter().copied());
-                    rec.drain(out)?;
-                    Ok(seen.contains(&wanted))
-                },
-            )?;
-            let died = self
-                .swap
+        self.wait_ready_event(Role::Controller, out, |f| {
+            f.swap
                 .as_mut()
                 .and_then(|s| s.process.as_mut())
-                .is_none_or(|p| p.exited().is_some());
-            if up || died {
-                break;
-            }
-        }
-        Ok(())
+                .is_none_or(|p| p.exited().is_some())
+        })
     }
 
     /// Judges the shadow controller's command for tick `k`.
