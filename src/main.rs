@@ -70,6 +70,28 @@ struct FlightArgs {
     /// Inject process and measurement noise (on) or fly noise-free (off).
     #[arg(long, value_name = "on|off", value_parser = ["on", "off"])]
     noise: Option<String>,
+    /// Read the trajectory as a world-frame target flown with guidance (world), or as the
+    /// paper's body-frame velocity references (body).
+    #[arg(long, value_enum, value_name = "FRAME")]
+    frame: Option<FrameArg>,
+}
+
+/// `--frame`: how the scenario's trajectory is read.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum FrameArg {
+    /// A world-frame target: guidance through the attitude and a position loop.
+    World,
+    /// The paper's body-frame velocity references, no position loop.
+    Body,
+}
+
+impl From<FrameArg> for supervisor::trajectory::Frame {
+    fn from(f: FrameArg) -> Self {
+        match f {
+            FrameArg::World => Self::World,
+            FrameArg::Body => Self::Body,
+        }
+    }
 }
 
 impl FlightArgs {
@@ -88,6 +110,9 @@ impl FlightArgs {
         }
         if let Some(n) = &self.noise {
             config.noise.enabled = n == "on";
+        }
+        if let Some(f) = self.frame {
+            config.reference.set_frame(f.into());
         }
         Ok(config)
     }

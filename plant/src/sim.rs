@@ -116,15 +116,14 @@ impl PlantSim {
             }
             *ui = ui.clamp(-INPUT_LIMIT_RAD, INPUT_LIMIT_RAD);
         }
-        let world = world_from_body(self.attitude_rad());
         let vel_body_ftps = [self.x[ix::U], self.x[ix::V], self.x[ix::W]];
-        for (row, p) in world.iter().zip(self.position_world_ft.iter_mut()) {
-            *p += self.ts_s
-                * (row[0] * vel_body_ftps[0]
-                    + row[1] * vel_body_ftps[1]
-                    + row[2] * vel_body_ftps[2]);
-        }
-        self.psi_rad += self.ts_s * self.x[ix::R];
+        (self.position_world_ft, self.psi_rad) = advance_pose(
+            self.position_world_ft,
+            self.attitude_rad(),
+            vel_body_ftps,
+            self.x[ix::R],
+            self.ts_s,
+        );
         let w_vec = DVector::from_fn(self.gamma.ncols(), |i, _| w.get(i).copied().unwrap_or(0.0));
         let u_vec = DVector::from_row_slice(&u);
         self.x = &self.f * &self.x + &self.g * u_vec + &self.gamma * w_vec;
@@ -135,6 +134,27 @@ impl PlantSim {
             saturated_mask,
         }
     }
+}
+
+/// One sample of the path integration (eq. 22, forward Euler): the position moves by the body
+/// velocity rotated to the world frame, ψ by the yaw rate. Returns (position, ψ) after `ts_s`.
+///
+/// The plant integrates with this function and the supervisor's guidance predicts the next
+/// position with it, so both get the same bits.
+pub fn advance_pose(
+    position_world_ft: [f64; 3],
+    attitude_rad: [f64; 3],
+    vel_body_ftps: [f64; 3],
+    yaw_rate_radps: f64,
+    ts_s: f64,
+) -> ([f64; 3], f64) {
+    let world = world_from_body(attitude_rad);
+    let mut position = position_world_ft;
+    for (row, p) in world.iter().zip(position.iter_mut()) {
+        *p += ts_s
+            * (row[0] * vel_body_ftps[0] + row[1] * vel_body_ftps[1] + row[2] * vel_body_ftps[2]);
+    }
+    (position, attitude_rad[2] + ts_s * yaw_rate_radps)
 }
 
 /// Rotation from body to world (north-east-down) axes for Euler angles (φ, θ, ψ), the ZYX

@@ -94,20 +94,25 @@ pub fn compare(
 pub fn table(rows: &[CompareRow]) -> String {
     let deg = |r: f64| r.to_degrees();
     let mut out = String::from(
-        "controller  rms error u / v / w ft/s   max |demand| lat / lon / ped / col deg   \
-         saturated   within ±30°: here / paper   the paper on the tracking\n",
+        "controller  rms error u / v / w ft/s   position error rms / final ft (horiz., vert.)   \
+         max |demand| lat / lon / ped / col deg   saturated   within ±30°: here / paper   \
+         the paper on the tracking\n",
     );
     for r in rows {
         let s = &r.summary;
         let d = &s.max_abs_demand_rad;
         let yes = |b: bool| if b { "yes" } else { "no" };
         out.push_str(&format!(
-            "{:<10}  {:6.3} {:6.3} {:6.3}        {:6.2} {:6.2} {:6.2} {:6.2}             \
-             {:5.1} %     {:>3} / {:<3}                 {}\n",
+            "{:<10}  {:6.3} {:6.3} {:6.3}        {:7.2} / {:7.2}  {:6.2} / {:6.2}                \
+             {:6.2} {:6.2} {:6.2} {:6.2}             {:5.1} %     {:>3} / {:<3}                 {}\n",
             r.controller.name(),
             s.rms_error.u,
             s.rms_error.v,
             s.rms_error.w,
+            s.position_error_ft.rms_horizontal,
+            s.position_error_ft.final_horizontal,
+            s.position_error_ft.rms_vertical,
+            s.position_error_ft.final_vertical,
             deg(d.lat),
             deg(d.lon),
             deg(d.ped),

@@ -2,8 +2,8 @@
 //! structs, the same noise draws, in the tick order of DESIGN.md. It is the yardstick the
 //! multi-process rig must match, and the fast path of `compare`.
 
+use crate::guidance::VehiclePose;
 use crate::record::{N_STATES, TickRecord};
-use crate::reference::TargetPath;
 use crate::setup::{Setup, SetupError};
 use controller::{Kind, Measurement};
 use nalgebra::DVector;
@@ -21,19 +21,23 @@ pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, Set
     let mut filter = setup.filter();
     let mut controller = setup.controller(kind)?;
     let mut noise = setup.noise_source();
-    let mut target = TargetPath::default();
+    let guidance = setup.config.guidance_law();
+    // The rig's guidance sees Truth k−1 when it sends tick k: the same pose here.
+    let mut last_pose: Option<VehiclePose> = None;
     let measurement = controller.form().measurement;
     let mut u_prev = DVector::zeros(4);
     let mut records = Vec::with_capacity(ticks as usize);
     for k in 0..ticks {
         let t = k as f64 * ts_s;
-        let reference = setup.config.reference.at(t);
         let tick_noise = noise.draw();
+        let target = setup.config.reference.target_at(t);
+        let reference = guidance.body_reference(k, &target, last_pose.as_ref());
         // Plant, on Tick k: measurement and truth.
         let y = plant.measure(&tick_noise.v_ftps);
         let x = plant.state().clone();
         let position = plant.position_world_ft();
         let attitude = plant.attitude_rad();
+        last_pose = Some(VehiclePose::from_state(k, position, attitude, x.as_slice()));
         // Estimator, on Measurement k with Command k−1.
         let est = filter.step(&DVector::from_row_slice(&y), &u_prev);
         // Controller, on Estimate k / Truth k with r_k.
@@ -70,11 +74,10 @@ pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, Set
             controller_id: FIRST_CONTROLLER_ID,
             position_world_ft: position,
             attitude_rad: attitude,
-            target_world_ft: target.position_world_ft(),
+            target_world_ft: target.position_world_ft,
             loop_latency_us: 0.0,
             tick_jitter_us: 0.0,
         });
-        target.advance(reference, ts_s);
         u_prev = out.u_rad;
     }
     Ok(records)

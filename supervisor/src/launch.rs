@@ -244,6 +244,8 @@ pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcom
             0.0
         },
         final_position_ft: m.final_position_ft,
+        position_error_ft: m.position_error_ft,
+        frame: config.reference.frame().name().to_owned(),
         mode: if lockstep { "lockstep" } else { "real_time" }.to_owned(),
         run_id: run_id.to_owned(),
         scenario: config.scenario.clone(),
@@ -269,7 +271,9 @@ pub fn table(s: &RunSummary) -> String {
          its hops, p50 / p99  tick → plant {:.1} / {:.1}   plant → command {:.1} / {:.1}   \
          command → plant {:.1} / {:.1} us\n\
          tick jitter          p50 {:.1}  p99 {:.1}  max {:.1} us\n\
-         final position       [{:.1}, {:.1}, {:.1}] ft (north, east, down)",
+         final position       [{:.1}, {:.1}, {:.1}] ft (north, east, down)\n\
+         position error       horizontal rms {:.2}  max {:.2}  final {:.2}   \
+         vertical rms {:.2}  final {:.2} ft ({} frame)",
         s.run_id,
         s.scenario,
         s.mode,
@@ -309,6 +313,12 @@ pub fn table(s: &RunSummary) -> String {
         s.final_position_ft[0],
         s.final_position_ft[1],
         s.final_position_ft[2],
+        s.position_error_ft.rms_horizontal,
+        s.position_error_ft.max_horizontal,
+        s.position_error_ft.final_horizontal,
+        s.position_error_ft.rms_vertical,
+        s.position_error_ft.final_vertical,
+        s.frame,
     )
 }
 

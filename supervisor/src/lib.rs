@@ -1,9 +1,10 @@
-//! The supervisor of the helirig loop: scenarios, the clock, noise, references, launching and
+//! The supervisor of the helirig loop: scenarios, the clock, noise, trajectories and guidance, launching and
 //! reaping the node processes, live swap, faults, recording and reports.
 #![deny(unsafe_code)]
 
 pub mod bench;
 pub mod compare;
+pub mod guidance;
 pub mod inproc;
 pub mod launch;
 pub mod noise;
@@ -11,13 +12,13 @@ pub mod plan;
 pub mod progress;
 pub mod record;
 pub mod recording;
-pub mod reference;
 pub mod registry;
 pub mod report;
 pub mod rig;
 pub mod scenario;
 pub mod setup;
 pub mod summary;
+pub mod trajectory;
 pub mod viz;
 
 pub use scenario::{Scenario, ScenarioError};

@@ -13,7 +13,8 @@ pub struct TickRecord {
     pub tick: u64,
     /// k·Ts, s.
     pub sim_time_s: f64,
-    /// Reference `[u_r, v_r, w_r]`, ft/s.
+    /// Body-frame velocity reference `[u_r, v_r, w_r]` sent with the tick (world frame: the
+    /// guidance output; body frame: the trajectory's velocity), ft/s.
     pub reference_ftps: [f64; 3],
     /// Measured `y = Hx + v`, ft/s.
     pub measured_ftps: [f64; 3],
@@ -38,7 +39,7 @@ pub struct TickRecord {
     pub position_world_ft: [f64; 3],
     /// Attitude (φ, θ, ψ), rad.
     pub attitude_rad: [f64; 3],
-    /// Target position (the reference integrated at zero attitude), ft.
+    /// Target position (north, east, down) of the trajectory at tick k, ft.
     pub target_world_ft: [f64; 3],
     /// Tick sent → command applied, µs (0 where not measured: in-process, or a held tick).
     pub loop_latency_us: f64,

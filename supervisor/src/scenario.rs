@@ -1,8 +1,9 @@
 //! Scenario files: what to fly, with which controller, noise, swaps and faults. TOML read with
 //! serde (`deny_unknown_fields`); every error names the file, line and field.
 
+use crate::guidance::GuidanceSettings;
 use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
-use crate::reference::Reference;
+use crate::trajectory::Reference;
 use controller::{DesignWeights, Kind};
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
@@ -44,8 +45,12 @@ pub struct Scenario {
     /// The Kalman filter.
     #[serde(default)]
     pub estimator: EstimatorSettings,
-    /// The velocity reference.
+    /// The trajectory and the frame it is read in (`[reference]`).
     pub reference: Spanned<Reference>,
+    /// The outer position loop of world-frame guidance (`[guidance]`; defaults documented in
+    /// [`GuidanceSettings`]).
+    #[serde(default)]
+    pub guidance: Option<Spanned<GuidanceSettings>>,
     /// Design weights (defaults: the paper's).
     #[serde(default)]
     pub weights: DesignWeights,
@@ -218,10 +223,22 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError::Parse`] and [`ScenarioError::Invalid`].
     pub fn parse(text: &str, path: &str) -> Result<Self, ScenarioError> {
-        let s: Self = toml::from_str(text).map_err(|e| ScenarioError::toml(text, path, &e))?;
+        let mut s: Self = toml::from_str(text).map_err(|e| ScenarioError::toml(text, path, &e))?;
         let invalid = |field: &str, span: std::ops::Range<usize>, message: String| {
             ScenarioError::invalid(text, path, field, span.start, message)
         };
+        let base_dir = std::path::Path::new(path)
+            .parent()
+            .unwrap_or(std::path::Path::new("."));
+        let reference_span = s.reference.span();
+        if let Err(m) = s.reference.get_mut().load_csv(base_dir) {
+            return Err(invalid("reference.csv", reference_span, m));
+        }
+        if let Some(g) = &s.guidance
+            && let Some((field, message)) = g.get_ref().problem()
+        {
+            return Err(invalid(&format!("guidance.{field}"), g.span(), message));
+        }
         let duration = *s.duration_s.get_ref();
         if !(duration.is_finite() && duration > 0.0) {
             return Err(invalid(
@@ -295,9 +312,16 @@ impl Scenario {
         *self.ts_s.get_ref()
     }
 
-    /// The reference.
+    /// The trajectory.
     pub fn reference(&self) -> &Reference {
         self.reference.get_ref()
+    }
+
+    /// The guidance settings (defaults if the scenario has no `[guidance]`).
+    pub fn guidance(&self) -> GuidanceSettings {
+        self.guidance
+            .as_ref()
+            .map_or_else(GuidanceSettings::default, |g| *g.get_ref())
     }
 
     /// Number of ticks of the run: `round(duration / Ts)`.

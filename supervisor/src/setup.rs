@@ -3,12 +3,13 @@
 //! supervisor, every node process and the in-process loop build from the same `RunConfig`, so
 //! they compute identical matrices.
 
+use crate::guidance::{Guidance, GuidanceSettings};
 use crate::noise::NoiseSource;
 use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
-use crate::reference::Reference;
 use crate::scenario::{
     ControllerSettings, EstimatorMode, EstimatorSettings, NoiseEntry, NoiseSettings, Scenario,
 };
+use crate::trajectory::Reference;
 use controller::{Design, DesignWeights, DiscreteController, Kind};
 use estimator::{FilterMode, KalmanDesign, KalmanFilter, NoiseModel};
 use lti::{LtiError, StateSpace};
@@ -37,8 +38,11 @@ pub struct RunConfig {
     pub noise: NoiseSettings,
     /// Estimator.
     pub estimator: EstimatorSettings,
-    /// Reference.
+    /// The trajectory and its frame.
     pub reference: Reference,
+    /// The outer position loop (world frame).
+    #[serde(default)]
+    pub guidance: GuidanceSettings,
     /// Design weights.
     pub weights: DesignWeights,
     /// Scheduled swaps (scenario, then `--swap-at`).
@@ -65,6 +69,7 @@ impl RunConfig {
             noise: s.noise.clone(),
             estimator: s.estimator.clone(),
             reference: s.reference().clone(),
+            guidance: s.guidance(),
             weights: s.weights.clone(),
             swaps: s.swap.iter().map(|w| w.get_ref().clone()).collect(),
             faults: s.fault.iter().map(|f| f.get_ref().clone()).collect(),
@@ -75,6 +80,11 @@ impl RunConfig {
     /// Number of ticks: `round(duration / Ts)`.
     pub fn ticks(&self) -> u64 {
         (self.duration_s / self.ts_s).round() as u64
+    }
+
+    /// The guidance law of the run: the trajectory's frame and the position loop.
+    pub fn guidance_law(&self) -> Guidance {
+        Guidance::new(self.reference.frame(), self.guidance, self.ts_s)
     }
 }
 

@@ -43,6 +43,63 @@ pub struct Metrics {
     pub held_ticks: u64,
     /// Position at the last tick, ft.
     pub final_position_ft: [f64; 3],
+    /// Vehicle position − target position, ft.
+    pub position_error_ft: PositionError,
+}
+
+/// Time after which the largest position error is taken, s: the first seconds are the start-up
+/// transient of the estimator and the loops, not tracking.
+pub const POSITION_MAX_AFTER_S: f64 = 10.0;
+
+/// How far the vehicle is from the target: horizontal (north-east) and vertical (down) parts of
+/// `position_world_ft − target_world_ft`, ft.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PositionError {
+    /// RMS of the horizontal distance over the whole run.
+    pub rms_horizontal: f64,
+    /// Largest horizontal distance after the first [`POSITION_MAX_AFTER_S`] s (over the whole
+    /// run if it is shorter).
+    pub max_horizontal: f64,
+    /// Horizontal distance at the last tick.
+    pub final_horizontal: f64,
+    /// RMS of the vertical distance over the whole run.
+    pub rms_vertical: f64,
+    /// Vertical distance at the last tick (signed: positive = below the target).
+    pub final_vertical: f64,
+}
+
+impl PositionError {
+    /// The position error of `records`.
+    pub fn of(records: &[TickRecord]) -> Self {
+        let split = |r: &TickRecord| {
+            let d: [f64; 3] =
+                std::array::from_fn(|i| r.position_world_ft[i] - r.target_world_ft[i]);
+            (d[0].hypot(d[1]), d[2])
+        };
+        let n = records.len().max(1) as f64;
+        let (mut sq_h, mut sq_v) = (0.0, 0.0);
+        let (mut max_after, mut max_all) = (0.0_f64, 0.0_f64);
+        for r in records {
+            let (h, v) = split(r);
+            sq_h += h * h;
+            sq_v += v * v;
+            max_all = max_all.max(h);
+            if r.sim_time_s >= POSITION_MAX_AFTER_S {
+                max_after = max_after.max(h);
+            }
+        }
+        let long_enough = records
+            .last()
+            .is_some_and(|r| r.sim_time_s >= POSITION_MAX_AFTER_S);
+        let (final_horizontal, final_vertical) = records.last().map_or((0.0, 0.0), split);
+        Self {
+            rms_horizontal: (sq_h / n).sqrt(),
+            max_horizontal: if long_enough { max_after } else { max_all },
+            final_horizontal,
+            rms_vertical: (sq_v / n).sqrt(),
+            final_vertical,
+        }
+    }
 }
 
 impl Metrics {
@@ -84,6 +141,7 @@ impl Metrics {
             saturated_fraction: saturated as f64 / n,
             held_ticks,
             final_position_ft: records.last().map_or([0.0; 3], |r| r.position_world_ft),
+            position_error_ft: PositionError::of(records),
         }
     }
 }
@@ -204,6 +262,12 @@ pub struct RunSummary {
     pub ticks_per_s: f64,
     /// Vehicle position at the end, ft.
     pub final_position_ft: [f64; 3],
+    /// Vehicle position − target position, ft (horizontal and vertical parts).
+    #[serde(default)]
+    pub position_error_ft: PositionError,
+    /// The frame the trajectory was read in: `world` (guidance) or `body` (the paper's).
+    #[serde(default)]
+    pub frame: String,
     /// `lockstep` or `real_time`.
     pub mode: String,
     /// The run id.

@@ -299,7 +299,7 @@ impl Flight<'_> {
                     seen.extend(ids.iter().copied());
                     rec.drain(out)?;
                     was_applied |= ids.contains(&applied);
-                    Ok(rec.last_truth_tick.is_some_and(|t| t >= k)
+                    Ok(rec.last_truth_tick().is_some_and(|t| t >= k)
                         && (!expect_applied || was_applied)
                         && (!expect_estimate
                             || rec.assembler.newest_estimate().is_some_and(|t| t >= k))

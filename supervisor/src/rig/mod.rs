@@ -205,7 +205,7 @@ pub fn fly(
         commands: ports::subscriber(&ports::open_pubsub::<Command>(&node, &names)?, buffer)?,
         assembler: Assembler::default(),
         records: Vec::with_capacity(cfg.ticks() as usize),
-        last_truth_tick: None,
+        latest_truth: None,
         last_command: HashMap::new(),
         run_token: opts.run_token,
     };
@@ -316,7 +316,7 @@ pub fn fly(
             Duration::from_millis(50),
             |_: &[EventId]| -> Result<bool, WireError> {
                 rec.drain(out)?;
-                Ok(rec.last_truth_tick.is_some_and(|t| t >= wanted_final))
+                Ok(rec.last_truth_tick().is_some_and(|t| t >= wanted_final))
             },
         )?;
         if done {

@@ -18,7 +18,8 @@ pub(crate) struct Recorder {
     pub(crate) commands: Subscriber<Transport, Command, ()>,
     pub(crate) assembler: Assembler,
     pub(crate) records: Vec<TickRecord>,
-    pub(crate) last_truth_tick: Option<u64>,
+    /// The newest Truth taken in (guidance reads the vehicle's pose from it).
+    pub(crate) latest_truth: Option<Truth>,
     /// Newest command per controller id (run token checked).
     pub(crate) last_command: HashMap<u32, Command>,
     pub(crate) run_token: u64,
@@ -53,7 +54,12 @@ impl Recorder {
         self.drain_others()?;
         while let Some(t) = receive_next(&self.truths)? {
             self.drain_others()?;
-            self.last_truth_tick = Some(t.header.tick);
+            if self
+                .latest_truth
+                .is_none_or(|old| old.header.tick <= t.header.tick)
+            {
+                self.latest_truth = Some(t);
+            }
             self.assembler.on_truth(&t);
         }
         let ready = self.assembler.take_ready();
@@ -66,6 +72,11 @@ impl Recorder {
             out(RigOutput::Record(&r));
             self.records.push(r);
         }
+    }
+
+    /// The tick of the newest Truth taken in.
+    pub(crate) fn last_truth_tick(&self) -> Option<u64> {
+        self.latest_truth.map(|t| t.header.tick)
     }
 
     /// Whether controller `id` has sent a command for tick `k`.

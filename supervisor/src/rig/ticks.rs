@@ -4,7 +4,7 @@
 
 use super::flight::{Flight, Out};
 use super::{RigError, clock, faults};
-use crate::reference::TargetPath;
+use crate::guidance::VehiclePose;
 use iceoryx2::node::Node;
 use iceoryx2::port::publisher::Publisher;
 use std::time::{Duration, Instant};
@@ -31,7 +31,7 @@ impl Flight<'_> {
     ) -> Result<Flown, RigError> {
         let (cfg, opts) = (&self.setup.config, self.opts);
         let mut noise = self.setup.noise_source();
-        let mut target = TargetPath::default();
+        let guidance = cfg.guidance_law();
         let n_ticks = cfg.ticks();
         let clock = clock::Clock::start(cfg.ts_s, Duration::from_millis(20));
         let flags = if opts.lockstep { TICK_FLAG_LOCKSTEP } else { 0 };
@@ -45,7 +45,6 @@ impl Flight<'_> {
                 break;
             }
             let t = k as f64 * cfg.ts_s;
-            let reference = cfg.reference.at(t);
             let tn = noise.draw();
             let jitter_us = if opts.lockstep {
                 0.0
@@ -68,6 +67,15 @@ impl Flight<'_> {
             self.start_restarts(k, out)?;
             self.swap_step(k, out)?;
             self.crew.reap_retired();
+            // Guidance after the wait: in real time Truth k−1 has been taken in by now, in
+            // lockstep the previous tick's wait took it in.
+            let target = cfg.reference.target_at(t);
+            let pose = self
+                .recorder
+                .latest_truth
+                .as_ref()
+                .map(VehiclePose::from_truth);
+            let reference = guidance.body_reference(k, &target, pose.as_ref());
             let mut tick = Tick::new(SampleHeader::new(k, t, opts.run_token), self.crew.active.id);
             tick.shadow_controller_id = self.shadow_id();
             tick.reference_body_ftps = reference;
@@ -86,8 +94,7 @@ impl Flight<'_> {
             last_sent = Some(k);
             self.recorder
                 .assembler
-                .on_tick(&tick, target.position_world_ft(), jitter_us);
-            target.advance(reference, cfg.ts_s);
+                .on_tick(&tick, target.position_world_ft, jitter_us);
             if opts.lockstep {
                 self.wait_lockstep(k, tick.drops_measurement(), out)?;
                 self.judge_shadow(k);

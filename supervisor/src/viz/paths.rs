@@ -1,5 +1,5 @@
-//! The Rerun entity paths and timelines of a helirig recording (DESIGN.md, "Rerun (contract:
-//! entity paths)"). Everything that names a path goes through this module.
+//! The Rerun entity paths and timelines of a helirig recording (README, "Viewing a run in
+//! Rerun"). Everything that names a path goes through this module.
 
 /// Timeline of simulated time, seconds (a duration timeline).
 pub const SIM_TIME: &str = "sim_time";
@@ -8,8 +8,10 @@ pub const TICK: &str = "tick";
 
 /// The 3-D world (north, east, down, ft).
 pub const WORLD: &str = "world";
-/// The target path: the reference integrated at zero attitude.
+/// The target path: the trajectory's positions so far.
 pub const REFERENCE_PATH: &str = "world/reference/path";
+/// The current target point of the trajectory.
+pub const TARGET: &str = "world/target";
 /// The flown path.
 pub const VEHICLE_PATH: &str = "world/vehicle/path";
 /// The vehicle's current position.
@@ -23,6 +25,10 @@ pub const AXES: [&str; 3] = ["u", "v", "w"];
 pub const VELOCITY_SERIES: [&str; 4] = ["reference", "true", "measured", "estimate"];
 /// Inputs, in the order of the plant's input vector.
 pub const INPUTS: [&str; 4] = ["lat", "lon", "ped", "col"];
+/// Position-error axes (vehicle − target, ft), world frame.
+pub const POSITION_AXES: [&str; 3] = ["north", "east", "down"];
+/// The heading ψ, degrees.
+pub const HEADING: &str = "attitude/psi_deg";
 /// Timing series.
 pub const TIMING: [&str; 3] = ["loop_latency_us", "tick_jitter_us", "deadline_misses"];
 
@@ -49,6 +55,11 @@ pub fn estimator_error(axis: &str) -> String {
     format!("estimator/error/{axis}")
 }
 
+/// `position/error/{axis}`: vehicle − target position, ft.
+pub fn position_error(axis: &str) -> String {
+    format!("position/error/{axis}")
+}
+
 /// `timing/{series}`.
 pub fn timing(series: &str) -> String {
     format!("timing/{series}")
@@ -68,13 +79,15 @@ pub fn per_tick_series() -> Vec<String> {
         v.push(control_limit(i, false));
     }
     v.extend(AXES.iter().map(|a| estimator_error(a)));
+    v.extend(POSITION_AXES.iter().map(|a| position_error(a)));
+    v.push(HEADING.to_owned());
     v.extend(TIMING.iter().map(|t| timing(t)));
     v
 }
 
 /// Every path of the contract.
 pub fn all() -> Vec<String> {
-    let mut v: Vec<String> = [REFERENCE_PATH, VEHICLE_PATH, VEHICLE, EVENTS]
+    let mut v: Vec<String> = [REFERENCE_PATH, TARGET, VEHICLE_PATH, VEHICLE, EVENTS]
         .iter()
         .map(|s| (*s).to_owned())
         .collect();
@@ -87,10 +100,13 @@ mod tests {
     #[test]
     fn the_contract_has_every_path_once() {
         let all = super::all();
-        assert_eq!(all.len(), 4 + 12 + 12 + 3 + 3);
+        assert_eq!(all.len(), 5 + 12 + 12 + 3 + 3 + 1 + 3);
         let set: std::collections::BTreeSet<_> = all.iter().collect();
         assert_eq!(set.len(), all.len());
         assert!(all.contains(&"control/lat/limit_hi".to_owned()));
         assert!(all.contains(&"velocity/w/estimate".to_owned()));
+        assert!(all.contains(&"position/error/down".to_owned()));
+        assert!(all.contains(&"attitude/psi_deg".to_owned()));
+        assert!(all.contains(&"world/target".to_owned()));
     }
 }

@@ -64,7 +64,7 @@ pub(super) fn setup(rec: &RecordingStream, info: &RecordingInfo) -> RecordingStr
         .with_component::<rerun::components::Text>("rerun_version", text(RERUN_VERSION))
         .with_component::<rerun::components::Text>(
             "units",
-            text("velocity ft/s body axes; control deg (applied, limits ±30); world ft north-east-down"),
+            text("velocity ft/s body axes; control deg (applied, limits ±30); world and position error ft north-east-down; heading deg"),
         );
     rec.send_property("helirig", &props)?;
 
@@ -80,6 +80,12 @@ pub(super) fn setup(rec: &RecordingStream, info: &RecordingInfo) -> RecordingStr
         &rerun::LineStrips3D::update_fields()
             .with_colors([color([66, 135, 245])])
             .with_radii([rerun::Radius::new_ui_points(2.0)]),
+    )?;
+    rec.log_static(
+        paths::TARGET,
+        &rerun::Points3D::update_fields()
+            .with_colors([color([230, 230, 230])])
+            .with_radii([rerun::Radius::new_ui_points(6.0)]),
     )?;
     rec.log_static(
         paths::VEHICLE,
@@ -126,6 +132,17 @@ pub(super) fn setup(rec: &RecordingStream, info: &RecordingInfo) -> RecordingStr
         let name = format!("{axis} estimate - true (ft/s)");
         series(rec, &paths::estimator_error(axis), &name, c, 1.5)?;
     }
+    for (axis, c) in paths::POSITION_AXES.iter().zip(AXIS_COLORS) {
+        let name = format!("{axis} vehicle - target (ft)");
+        series(rec, &paths::position_error(axis), &name, c, 1.5)?;
+    }
+    series(
+        rec,
+        paths::HEADING,
+        "heading psi (deg)",
+        [190, 110, 230],
+        1.5,
+    )?;
     let timing_colors = [[66, 135, 245], [245, 166, 35], [235, 80, 80]];
     for (t, c) in paths::TIMING.iter().zip(timing_colors) {
         series(rec, &paths::timing(t), t, c, 1.5)?;
@@ -138,11 +155,11 @@ fn plot(name: &str, origin: &str) -> TimeSeriesView {
 }
 
 /// The layout: the 3-D helix beside the velocity tracking per axis; the inputs with their
-/// limits; estimation error, timing and the events. On `sim_time`, following the newest data,
+/// limits; position error, heading, estimation error, timing and the events. On `sim_time`, following the newest data,
 /// with the side panels collapsed (one click opens them).
 pub(super) fn blueprint() -> Blueprint {
-    let world =
-        Spatial3DView::new("Helix: reference and flown (ft, NED)").with_origin(paths::WORLD);
+    let world = Spatial3DView::new("Path: target (white) and flown (blue), ft, NED")
+        .with_origin(paths::WORLD);
     let velocity = Vertical::new(
         paths::AXES
             .iter()
@@ -160,6 +177,8 @@ pub(super) fn blueprint() -> Blueprint {
         .with_origin("timing")
         .with_contents(["/timing/deadline_misses"]);
     let bottom = Horizontal::new([
+        plot("Position error: vehicle - target (ft)", "position/error").into(),
+        plot("Heading psi (deg)", paths::HEADING).into(),
         plot(
             "Estimation error: estimate - true (ft/s)",
             "estimator/error",

@@ -92,6 +92,18 @@ impl Writer {
                 col(&|r| r.estimate[state] - r.true_state[state]),
             )?;
         }
+        for (a, axis) in paths::POSITION_AXES.iter().enumerate() {
+            self.column(
+                &paths::position_error(axis),
+                &index,
+                col(&|r| r.position_world_ft[a] - r.target_world_ft[a]),
+            )?;
+        }
+        self.column(
+            paths::HEADING,
+            &index,
+            col(&|r| r.attitude_rad[2].to_degrees()),
+        )?;
         let limit = paths::INPUT_LIMIT_DEG;
         for (i, input) in paths::INPUTS.iter().enumerate() {
             self.column(
@@ -135,6 +147,12 @@ impl Writer {
             paths::VEHICLE,
             index.clone(),
             Points3D::new(positions).columns_of_unit_batches()?,
+        )?;
+        let targets = b.iter().map(|r| f32x3(r.target_world_ft));
+        self.rec.send_columns(
+            paths::TARGET,
+            index.clone(),
+            Points3D::new(targets).columns_of_unit_batches()?,
         )?;
         for r in &b {
             self.reference.push(r.tick, f32x3(r.target_world_ft));
