@@ -7,7 +7,7 @@
 //! [controller]
 //! command = ["target/release/examples/lqi_controller", "--gains", "lqi.json"]
 //! ```
-//! The supervisor appends `--run ID --token T --id N`. See README, "Writing your own controller".
+//! The supervisor appends `--run ID --id N` and sets the run token in `HELIRIG_RUN_TOKEN`. See README, "Writing your own controller".
 
 use std::process::ExitCode;
 use std::time::Duration;
@@ -31,13 +31,12 @@ struct Args {
 
 fn parse_args() -> Result<Args, String> {
     let mut it = std::env::args().skip(1);
-    let (mut gains, mut run, mut token, mut id) = (None, None, None, None);
+    let (mut gains, mut run, mut id) = (None, None, None);
     while let Some(a) = it.next() {
         let mut value = || it.next().ok_or(format!("{a} needs a value"));
         match a.as_str() {
             "--gains" => gains = Some(value()?),
             "--run" => run = Some(value()?),
-            "--token" => token = Some(value()?.parse::<u64>().map_err(|e| e.to_string())?),
             "--id" => id = Some(value()?.parse::<u32>().map_err(|e| e.to_string())?),
             other => return Err(format!("unknown argument {other}")),
         }
@@ -45,7 +44,8 @@ fn parse_args() -> Result<Args, String> {
     Ok(Args {
         gains: gains.ok_or("--gains FILE is required")?,
         run: run.ok_or("--run is required")?,
-        token: token.ok_or("--token is required")?,
+        // The token comes in the environment, never on the command line (others can read that).
+        token: wire::token_from_env().map_err(|e| e.to_string())?,
         id: id.ok_or("--id is required")?,
     })
 }

@@ -47,6 +47,8 @@ enum Command {
     Compare(compare_cmd::CompareArgs),
     /// Measure design times, the lockstep rate beside the in-process loop, real-time latency.
     Bench(bench_cmd::BenchArgs),
+    /// Remove what dead runs left in iceoryx2 (through its API) and list it, and the runs alive.
+    Clean,
     /// Internal: one node process of a running rig (started by `helirig run`).
     #[command(hide = true)]
     Node(NodeArgs),
@@ -114,6 +116,9 @@ impl FlightArgs {
         if let Some(f) = self.frame {
             config.reference.set_frame(f.into());
         }
+        if let Some(problem) = config.problem() {
+            return Err(UsageError(problem).into());
+        }
         Ok(config)
     }
 }
@@ -148,9 +153,6 @@ struct NodeArgs {
     /// The run's isolation argument, from the supervisor.
     #[arg(long)]
     run: String,
-    /// The run token.
-    #[arg(long)]
-    token: u64,
     /// The run configuration, JSON.
     #[arg(long)]
     config: String,
@@ -217,6 +219,8 @@ fn main() -> ExitCode {
                 // Model and scenario files share one error type.
                 e.is::<plant::source::ConfigFileError>()
                     || e.is::<UsageError>()
+                    || e.downcast_ref::<supervisor::viz::VizError>()
+                        .is_some_and(|v| v.is_user_error())
                     || e.downcast_ref::<supervisor::SetupError>()
                         .is_some_and(|s| s.is_user_error())
                     || e.downcast_ref::<supervisor::launch::LaunchError>()
@@ -267,6 +271,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Swap(args) => swap(&args),
         Command::Compare(args) => compare_cmd::compare(&args),
         Command::Bench(args) => bench_cmd::bench(&args),
+        Command::Clean => clean(),
         Command::Node(args) => node(&args),
     }
 }
@@ -320,13 +325,40 @@ fn design(args: &DesignArgs) -> Result<()> {
     Ok(())
 }
 
+fn clean() -> Result<()> {
+    let registry = supervisor::registry::ensure_dir()?;
+    let found = supervisor::registry::lookup();
+    for id in &found.cleaned {
+        println!("removed run {id}: its dead nodes and its iceoryx2 domain");
+    }
+    for (id, why) in &found.pending {
+        println!(
+            "left run {id}: its supervisor is gone but it cannot be closed yet ({why}); run clean again"
+        );
+    }
+    for id in &found.running {
+        println!("running: {id}");
+    }
+    println!(
+        "{} removed, {} left, {} running (registry {})",
+        found.cleaned.len(),
+        found.pending.len(),
+        found.running.len(),
+        registry.display()
+    );
+    Ok(())
+}
+
 fn replay(args: &ReplayArgs) -> Result<()> {
-    let report = supervisor::viz::replay(&args.file, |scenario| args.sink.sink(scenario))?;
+    let (report, cut) = supervisor::viz::replay(&args.file, |scenario| args.sink.sink(scenario))?;
     println!(
         "replayed {} ticks from {}",
         report.ticks,
         args.file.display()
     );
+    if let Some(cut) = cut {
+        eprintln!("warning: {}: the recording is {cut}", args.file.display());
+    }
     run_cmd::print_viz(&report);
     Ok(())
 }
@@ -348,7 +380,7 @@ fn node(args: &NodeArgs) -> Result<()> {
     let run: wire::RunConfig = args.run.parse()?;
     let spin = std::time::Duration::from_micros(args.spin_us);
     let (reason, counters) =
-        supervisor::launch::run_node(role, &run, args.token, &args.config, spin)?;
+        supervisor::launch::run_node(role, &run, wire::token_from_env()?, &args.config, spin)?;
     println!("{counters}");
     if reason == wire::ExitReason::ParentGone {
         // The supervisor died without cleaning up: the last node out removes its stale

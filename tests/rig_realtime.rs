@@ -147,7 +147,7 @@ fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
     assert!(out.status.success(), "{}", text(&out));
     let said = String::from_utf8_lossy(&out.stderr);
     assert!(
-        said.contains(&format!("killed supervisor of run {}", files.run_id)),
+        said.contains(&format!("dead supervisor of run {}", files.run_id)),
         "{said}"
     );
     assert_no_stale_resources(&files.run_id);

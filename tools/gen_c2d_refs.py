@@ -2,7 +2,7 @@
 """Frozen discretization references for helirig's lti/plant tests, from SciPy.
 
 Assembles the R-50 A and B from the shipped model files independently of the Rust code (the
-equations of shared/reference/r50-parameters.md, written out again here), discretizes them with
+equations of docs/model.md, written out again here), discretizes them with
 scipy.signal.cont2discrete at Ts = 0.01 s (ZOH for the cruise model, bilinear/Tustin for the
 hover model), and prints Rust literals for plant/tests/c2d_scipy_refs.rs.
 

@@ -67,7 +67,7 @@ pub struct R50Model {
 }
 
 impl R50Model {
-    /// Assembles A, B, C from the parameters, in the τ-form of `r50-parameters.md`: the rotor
+    /// Assembles A, B, C from the parameters, in the τ-form of docs/model.md: the rotor
     /// equations `τf·a' = …` are divided by τf (and τs) so that A and B hold plain rates.
     ///
     /// # Errors

@@ -5,7 +5,7 @@ use crate::source::ModelFileError;
 use serde::Deserialize;
 use toml::Spanned;
 
-/// Which equations the parameters feed (see `shared/reference/r50-parameters.md`).
+/// Which equations the parameters feed (see docs/model.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StructureName {

@@ -7,7 +7,7 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 use std::fmt::Write as _;
 
-/// The `model` object of DESIGN.md's JSON contract (matrices row-major, nested arrays).
+/// The `model` object of the `--json` contract (README, "CLI") (matrices row-major, nested arrays).
 #[derive(Debug, Clone, Serialize)]
 pub struct ModelJson {
     /// Model name.

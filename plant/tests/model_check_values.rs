@@ -1,4 +1,4 @@
-//! The shipped models against the check values of `shared/reference/r50-parameters.md`:
+//! The shipped models against the check values of docs/model.md:
 //! open-loop eigenvalues and a few τ-form entries of A and B.
 
 use nalgebra::Complex;

@@ -1,4 +1,4 @@
-//! `helirig bench`: the performance budget of DESIGN.md measured in one sitting on this
+//! `helirig bench`: the performance budget of docs/design.md measured in one sitting on this
 //! machine — design times, the in-process loop, the lockstep rig and its ratio to the
 //! in-process loop, and a real-time run's loop latency, tick jitter and deadline misses.
 //! Numbers are reported, never judged: a benchmark is not a test.

@@ -1,5 +1,5 @@
 //! The whole loop stepped in one process, without IPC: the same plant, filter and controller
-//! structs, the same noise draws, in the tick order of DESIGN.md. It is the yardstick the
+//! structs, the same noise draws, in the tick order of docs/design.md. It is the yardstick the
 //! multi-process rig must match, and the fast path of `compare`.
 
 use crate::guidance::VehiclePose;

@@ -4,7 +4,7 @@
 use crate::recording;
 use crate::rig::{self, RigError, RigOptions, RigOutcome};
 use crate::setup::{RunConfig, Setup, SetupError};
-use crate::summary::{HopLatency, Metrics, Percentiles, RunSummary, node_reports, rejected_total};
+use crate::summary::{Percentiles, RunSummary, node_reports, rejected_total};
 use crate::viz::{self, Viz};
 use controller::Kind;
 use std::path::PathBuf;
@@ -80,7 +80,12 @@ pub enum LaunchError {
 impl LaunchError {
     /// Whether the user's input (a file or flag) is at fault.
     pub fn is_user_error(&self) -> bool {
-        matches!(self, LaunchError::Setup(e) if e.is_user_error())
+        match self {
+            LaunchError::Setup(e) => e.is_user_error(),
+            // The `--record` path cannot be written.
+            LaunchError::Recording(_) => true,
+            _ => false,
+        }
     }
 }
 
@@ -106,7 +111,7 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         setup.design(req.config.controller.kind)?;
     }
     for id in crate::registry::lookup().cleaned {
-        eprintln!("helirig: removed what the killed supervisor of run {id} left in iceoryx2");
+        eprintln!("helirig: removed what the dead supervisor of run {id} left in iceoryx2");
     }
     let run = wire::RunConfig::new(match &req.run_id {
         Some(id) => RunId::new(id).map_err(rig::RigError::from)?,
@@ -172,10 +177,10 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         } => viz.event(sim_time_s, tick, text),
     })?;
     let (t, k) = outcome
-        .records
+        .stats
         .last()
         .map_or((0.0, 0), |r| (r.sim_time_s, r.tick));
-    viz.event(t, k, &format!("stop: {} ticks", outcome.records.len()));
+    viz.event(t, k, &format!("stop: {} ticks", outcome.stats.ticks()));
     let viz = viz.finish()?;
     if let Some(e) = write_error {
         return Err(e.into());
@@ -208,15 +213,8 @@ fn token() -> u64 {
 
 /// The summary of a flown run.
 pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcome) -> RunSummary {
-    let m = Metrics::of(&o.records);
-    let latency: Vec<f64> = o
-        .records
-        .iter()
-        .map(|r| r.loop_latency_us)
-        .filter(|v| *v > 0.0)
-        .collect();
-    let jitter: Vec<f64> = o.records.iter().map(|r| r.tick_jitter_us).collect();
-    let ticks = o.records.len() as u64;
+    let m = o.stats.metrics();
+    let ticks = o.stats.ticks();
     RunSummary {
         ticks,
         held_ticks: m.held_ticks,
@@ -230,13 +228,13 @@ pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcom
         max_abs_input_rad: m.max_abs_input_rad,
         max_abs_demand_rad: m.max_abs_demand_rad,
         saturated_fraction: m.saturated_fraction,
-        loop_latency_us: Percentiles::of(&latency),
+        loop_latency_us: o.timing.loop_latency_us.percentiles(),
         tick_jitter_us: if lockstep {
             Percentiles::default()
         } else {
-            Percentiles::of(&jitter)
+            o.timing.tick_jitter_us.percentiles()
         },
-        hop_latency_us: HopLatency::of(&o.hops),
+        hop_latency_us: o.timing.hop_latency(),
         wall_time_s: o.wall_time_s,
         ticks_per_s: if o.wall_time_s > 0.0 {
             ticks as f64 / o.wall_time_s

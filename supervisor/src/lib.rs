@@ -17,7 +17,9 @@ pub mod report;
 pub mod rig;
 pub mod scenario;
 pub mod setup;
+pub mod stats;
 pub mod summary;
+pub mod sweep;
 pub mod trajectory;
 pub mod viz;
 

@@ -63,6 +63,10 @@ pub enum FaultKind {
     /// The plant applies the command of tick k − `ticks` from `at_s` for `for_s`
     /// (`delay:command@8+1:3`).
     Delay,
+    /// The supervisor aborts (`std::process::abort`, SIGABRT: no destructor, no cleanup) at
+    /// `at_s` (`abort:supervisor@5`), as an allocation failure or a panic under
+    /// `panic = "abort"` would: what it leaves is for the next run or `helirig clean` to find.
+    Abort,
 }
 
 /// One injected fault.
@@ -92,8 +96,8 @@ fn seconds(s: &str) -> Result<f64, String> {
 }
 
 impl FaultEntry {
-    /// Parses DESIGN.md's syntax: `kill:controller@20`, `nan:command@12`,
-    /// `drop:measurement@5+2`, `delay:command@8+1:3`.
+    /// Parses `kill:controller@20`, `nan:command@12`, `drop:measurement@5+2`,
+    /// `delay:command@8+1:3`, `abort:supervisor@5`.
     ///
     /// # Errors
     /// A message naming what is wrong.
@@ -110,7 +114,8 @@ impl FaultEntry {
             "drop" => FaultKind::Drop,
             "nan" => FaultKind::Nan,
             "delay" => FaultKind::Delay,
-            _ => return Err(bad("kind must be kill, drop, nan or delay")),
+            "abort" => FaultKind::Abort,
+            _ => return Err(bad("kind must be kill, drop, nan, delay or abort")),
         };
         let (when, ticks) = match (kind, when.split_once(':')) {
             (FaultKind::Delay, Some((w, n))) => (
@@ -146,11 +151,12 @@ impl FaultEntry {
             FaultKind::Kill => self.kill_target().is_some(),
             FaultKind::Drop => self.target == "measurement",
             FaultKind::Nan | FaultKind::Delay => self.target == "command",
+            FaultKind::Abort => self.target == "supervisor",
         };
         if !ok_target {
             return Some(format!(
                 "target {:?} does not fit {:?} (kill: plant|estimator|controller, drop: \
-                 measurement, nan/delay: command)",
+                 measurement, nan/delay: command, abort: supervisor)",
                 self.target, self.kind
             ));
         }

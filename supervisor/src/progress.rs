@@ -43,15 +43,14 @@ impl Progress {
         }
     }
 
-    /// Called once per tick.
-    pub fn update(&mut self, tick: u64, latest: Option<&TickRecord>, all: &[TickRecord]) {
+    /// Called once per tick, with the newest record and the held ticks so far.
+    pub fn update(&mut self, tick: u64, latest: Option<&TickRecord>, held: u64) {
         if !self.enabled || self.last.elapsed() < self.every {
             return;
         }
         self.last = Instant::now();
         let Some(r) = latest else { return };
         let err = |i: usize| r.reference_ftps[i] - r.true_state[i];
-        let held = all.iter().filter(|r| r.held).count();
         let line = format!(
             "t = {:7.2} s  tick {:>6}/{}  error u {:+6.2} v {:+6.2} w {:+6.2} ft/s  deadline misses {held}",
             r.sim_time_s,

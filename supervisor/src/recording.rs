@@ -139,36 +139,144 @@ impl Writer {
     }
 }
 
-/// Reads a whole recording.
+/// A recording opened for reading, one record at a time (constant memory for any length).
+#[derive(Debug)]
+pub struct Reader {
+    path: PathBuf,
+    input: BufReader<File>,
+    read: u64,
+    last_tick: Option<u64>,
+}
+
+/// Where a recording ends short: the records before were read, the rest is not there.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Cut {
+    /// Records read before the cut.
+    pub records: u64,
+    /// The tick of the last whole record, if any.
+    pub last_tick: Option<u64>,
+    /// What the decoder said at the cut.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Cut {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.last_tick {
+            Some(k) => write!(
+                f,
+                "cut after record {} (tick {k}): {}",
+                self.records, self.reason
+            ),
+            None => write!(f, "cut before the first record: {}", self.reason),
+        }
+    }
+}
+
+impl Reader {
+    /// Opens `path` and reads its header.
+    ///
+    /// # Errors
+    /// [`RecordingError`] for I/O, a wrong magic or format version, or a damaged header.
+    pub fn open(path: &Path) -> Result<(Header, Self), RecordingError> {
+        let io = |source| RecordingError::Io {
+            path: path.to_owned(),
+            source,
+        };
+        let decode = |reason: String| RecordingError::Decode {
+            path: path.to_owned(),
+            reason,
+        };
+        let mut input = BufReader::new(File::open(path).map_err(io)?);
+        let header: Header =
+            bincode::serde::decode_from_std_read(&mut input, CONFIG).map_err(|e| {
+                decode(format!(
+                    "its header: {}",
+                    cut_reason(&e).replace("next record", "header")
+                ))
+            })?;
+        if header.magic != MAGIC {
+            return Err(decode("wrong magic bytes".into()));
+        }
+        if header.format_version != FORMAT_VERSION {
+            return Err(decode(format!(
+                "format version {}, this helirig reads {FORMAT_VERSION}",
+                header.format_version
+            )));
+        }
+        let reader = Self {
+            path: path.to_owned(),
+            input,
+            read: 0,
+            last_tick: None,
+        };
+        Ok((header, reader))
+    }
+
+    /// The next record, `Ok(None)` at the end of the file, or `Err(cut)` where the file ends
+    /// inside a record or a record cannot be decoded (a run killed while writing).
+    ///
+    /// # Errors
+    /// [`RecordingError::Io`] if the file cannot be read at all.
+    pub fn next_record(&mut self) -> Result<Result<Option<TickRecord>, Cut>, RecordingError> {
+        let at_end = self
+            .input
+            .fill_buf()
+            .map_err(|source| RecordingError::Io {
+                path: self.path.clone(),
+                source,
+            })?
+            .is_empty();
+        if at_end {
+            return Ok(Ok(None));
+        }
+        match bincode::serde::decode_from_std_read::<TickRecord, _, _>(&mut self.input, CONFIG) {
+            Ok(r) => {
+                self.read += 1;
+                self.last_tick = Some(r.tick);
+                Ok(Ok(Some(r)))
+            }
+            Err(e) => Ok(Err(Cut {
+                records: self.read,
+                last_tick: self.last_tick,
+                reason: cut_reason(&e),
+            })),
+        }
+    }
+}
+
+/// The decoder's error in words: a file that ends inside a record says so.
+fn cut_reason(e: &bincode::error::DecodeError) -> String {
+    match e {
+        bincode::error::DecodeError::Io { inner, .. }
+            if inner.kind() == std::io::ErrorKind::UnexpectedEof =>
+        {
+            "the file ends inside the next record".to_owned()
+        }
+        bincode::error::DecodeError::UnexpectedEnd { .. } => {
+            "the file ends inside the next record".to_owned()
+        }
+        other => format!("the next record cannot be decoded: {other}"),
+    }
+}
+
+/// Reads a whole recording into memory (tests, short runs; `helirig replay` streams with
+/// [`Reader`]).
 ///
 /// # Errors
 /// [`RecordingError`] for I/O, a wrong magic or format version, or a damaged record.
 pub fn read(path: &Path) -> Result<(Header, Vec<TickRecord>), RecordingError> {
-    let io = |source| RecordingError::Io {
-        path: path.to_owned(),
-        source,
-    };
-    let decode = |reason: String| RecordingError::Decode {
-        path: path.to_owned(),
-        reason,
-    };
-    let mut input = BufReader::new(File::open(path).map_err(io)?);
-    let header: Header = bincode::serde::decode_from_std_read(&mut input, CONFIG)
-        .map_err(|e| decode(e.to_string()))?;
-    if header.magic != MAGIC {
-        return Err(decode("wrong magic bytes".into()));
-    }
-    if header.format_version != FORMAT_VERSION {
-        return Err(decode(format!(
-            "format version {}, this helirig reads {FORMAT_VERSION}",
-            header.format_version
-        )));
-    }
+    let (header, mut reader) = Reader::open(path)?;
     let mut records = Vec::new();
-    while !input.fill_buf().map_err(io)?.is_empty() {
-        let r: TickRecord = bincode::serde::decode_from_std_read(&mut input, CONFIG)
-            .map_err(|e| decode(format!("record {}: {e}", records.len())))?;
-        records.push(r);
+    loop {
+        match reader.next_record()? {
+            Ok(Some(r)) => records.push(r),
+            Ok(None) => return Ok((header, records)),
+            Err(cut) => {
+                return Err(RecordingError::Decode {
+                    path: path.to_owned(),
+                    reason: cut.to_string(),
+                });
+            }
+        }
     }
-    Ok((header, records))
 }

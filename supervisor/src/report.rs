@@ -1,5 +1,5 @@
 //! What `helirig design` prints: the gains, closed-loop eigenvalues with damping, norms and
-//! design time, as text and as the `design` JSON of DESIGN.md's contract.
+//! design time, as text and as the `design --json` contract (README, "CLI").
 
 use crate::setup::Setup;
 use controller::Design;

@@ -122,7 +122,7 @@ pub enum NoiseEntry {
     AllStates,
 }
 
-/// Noise settings. Defaults follow `r50-parameters.md`'s reading of the paper's section 4.2:
+/// Noise settings. Defaults follow docs/model.md's reading of the paper's section 4.2:
 /// "the sensors highly corrupted with noise" → measurement σ = 1 ft/s, process σ = 9×10⁻⁴.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -253,6 +253,16 @@ impl Scenario {
                 "ts_s",
                 s.ts_s.span(),
                 format!("{ts} must be in (0, 1] s"),
+            ));
+        }
+        if duration / ts > crate::setup::MAX_TICKS as f64 {
+            return Err(invalid(
+                "duration_s",
+                s.duration_s.span(),
+                format!(
+                    "{duration} s is more than {} ticks of {ts} s",
+                    crate::setup::MAX_TICKS
+                ),
             ));
         }
         if let Some((field, message)) = s.reference.get_ref().problem() {

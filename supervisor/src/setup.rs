@@ -82,11 +82,29 @@ impl RunConfig {
         (self.duration_s / self.ts_s).round() as u64
     }
 
+    /// Why the run cannot be flown as configured, if so: more than [`MAX_TICKS`] ticks, where
+    /// `k · Ts` (the sim time every sample carries) would no longer be exact.
+    pub fn problem(&self) -> Option<String> {
+        let ticks = self.duration_s / self.ts_s;
+        (ticks.is_nan() || ticks > MAX_TICKS as f64).then(|| {
+            format!(
+                "duration {} s is {ticks:.3e} ticks of {} s; at most {MAX_TICKS} (2^53, where the \
+                 sim time k·Ts stops being exact: about {:.1e} years at 100 Hz)",
+                self.duration_s,
+                self.ts_s,
+                MAX_TICKS as f64 * 0.01 / 3.156e7
+            )
+        })
+    }
+
     /// The guidance law of the run: the trajectory's frame and the position loop.
     pub fn guidance_law(&self) -> Guidance {
         Guidance::new(self.reference.frame(), self.guidance, self.ts_s)
     }
 }
+
+/// The most ticks a run may have: 2^53, the largest count whose every `k as f64` is exact.
+pub const MAX_TICKS: u64 = 1 << 53;
 
 /// Why a run could not be set up.
 #[derive(Debug, thiserror::Error)]

@@ -71,78 +71,18 @@ pub struct PositionError {
 impl PositionError {
     /// The position error of `records`.
     pub fn of(records: &[TickRecord]) -> Self {
-        let split = |r: &TickRecord| {
-            let d: [f64; 3] =
-                std::array::from_fn(|i| r.position_world_ft[i] - r.target_world_ft[i]);
-            (d[0].hypot(d[1]), d[2])
-        };
-        let n = records.len().max(1) as f64;
-        let (mut sq_h, mut sq_v) = (0.0, 0.0);
-        let (mut max_after, mut max_all) = (0.0_f64, 0.0_f64);
-        for r in records {
-            let (h, v) = split(r);
-            sq_h += h * h;
-            sq_v += v * v;
-            max_all = max_all.max(h);
-            if r.sim_time_s >= POSITION_MAX_AFTER_S {
-                max_after = max_after.max(h);
-            }
-        }
-        let long_enough = records
-            .last()
-            .is_some_and(|r| r.sim_time_s >= POSITION_MAX_AFTER_S);
-        let (final_horizontal, final_vertical) = records.last().map_or((0.0, 0.0), split);
-        Self {
-            rms_horizontal: (sq_h / n).sqrt(),
-            max_horizontal: if long_enough { max_after } else { max_all },
-            final_horizontal,
-            rms_vertical: (sq_v / n).sqrt(),
-            final_vertical,
-        }
+        Metrics::of(records).position_error_ft
     }
 }
 
 impl Metrics {
-    /// Computes the metrics.
+    /// The metrics of `records` (the rig takes them in one at a time: [`crate::stats::TickStats`]).
     pub fn of(records: &[TickRecord]) -> Self {
-        let n = records.len().max(1) as f64;
-        let mut sq = [0.0; 3];
-        let mut max_in = [0.0_f64; 4];
-        let mut max_demand = [0.0_f64; 4];
-        let mut saturated = 0u64;
-        let mut held_ticks = 0u64;
+        let mut stats = crate::stats::TickStats::default();
         for r in records {
-            for (i, s) in sq.iter_mut().enumerate() {
-                *s += (r.reference_ftps[i] - r.true_state[i]).powi(2);
-            }
-            for i in 0..4 {
-                max_in[i] = max_in[i].max(r.applied_rad[i].abs());
-                max_demand[i] = max_demand[i].max(r.demand_rad[i].abs());
-            }
-            let limit = plant::sim::INPUT_LIMIT_RAD;
-            saturated +=
-                u64::from(r.saturated_mask != 0 || r.demand_rad.iter().any(|u| u.abs() > limit));
-            held_ticks += u64::from(r.held);
+            stats.push(r);
         }
-        let inputs = |a: [f64; 4]| Inputs {
-            lat: a[0],
-            lon: a[1],
-            ped: a[2],
-            col: a[3],
-        };
-        Self {
-            rms_error: Uvw {
-                u: (sq[0] / n).sqrt(),
-                v: (sq[1] / n).sqrt(),
-                w: (sq[2] / n).sqrt(),
-            },
-            max_abs_input_rad: inputs(max_in),
-            max_abs_demand_rad: inputs(max_demand),
-            saturated_fraction: saturated as f64 / n,
-            held_ticks,
-            final_position_ft: records.last().map_or([0.0; 3], |r| r.position_world_ft),
-            position_error_ft: PositionError::of(records),
-        }
+        stats.metrics()
     }
 }
 
@@ -205,21 +145,7 @@ pub struct HopLatency {
     pub command_to_plant: Percentiles,
 }
 
-impl HopLatency {
-    /// Percentiles of `hops`.
-    pub fn of(hops: &[crate::rig::assemble::Hops]) -> Self {
-        let part = |f: fn(&crate::rig::assemble::Hops) -> f64| {
-            Percentiles::of(&hops.iter().map(f).collect::<Vec<f64>>())
-        };
-        Self {
-            tick_to_plant: part(|h| h.tick_to_plant_us),
-            plant_to_command: part(|h| h.plant_to_command_us),
-            command_to_plant: part(|h| h.command_to_plant_us),
-        }
-    }
-}
-
-/// The `--summary-json` contract of DESIGN.md, plus a few descriptive keys.
+/// The `--summary-json` contract (README, "CLI"), plus a few descriptive keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
     /// Ticks recorded.

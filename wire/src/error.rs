@@ -51,6 +51,12 @@ pub enum WireError {
         /// iceoryx2's error.
         reason: String,
     },
+    /// The run token was not handed over (see [`crate::run::TOKEN_ENV`]).
+    #[error("run token: {reason}")]
+    Token {
+        /// What is wrong with it.
+        reason: String,
+    },
     /// Listing or cleaning up nodes and services failed.
     #[error("housekeeping: {reason}")]
     Housekeeping {

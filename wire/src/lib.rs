@@ -19,7 +19,7 @@ pub use endpoint::{Endpoint, ExitReason};
 pub use error::WireError;
 pub use names::{APPLIED_EVENT, READY_BASE, Role, ServiceNames, Topic};
 pub use ports::{Transport, WireSample};
-pub use run::{NodeCensus, RunConfig, RunId};
+pub use run::{DomainState, NodeCensus, RunConfig, RunId, TOKEN_ENV, token_from_env};
 pub use samples::*;
 pub use wake::Waiter;
 

@@ -12,6 +12,24 @@ use crate::ports::Transport;
 /// Maximum length of a run id, characters.
 pub const RUN_ID_MAX_LEN: usize = 32;
 
+/// The environment variable through which the supervisor hands a node its run token. Not a
+/// command-line argument: `/proc/PID/cmdline` is readable by every user of the machine, a
+/// process's environment (`/proc/PID/environ`, mode 0400) only by its owner.
+pub const TOKEN_ENV: &str = "HELIRIG_RUN_TOKEN";
+
+/// The run token this process was started with ([`TOKEN_ENV`], a decimal `u64`).
+///
+/// # Errors
+/// [`WireError::Token`] if it is missing or not a number.
+pub fn token_from_env() -> Result<u64, WireError> {
+    let text = std::env::var(TOKEN_ENV).map_err(|e| WireError::Token {
+        reason: format!("{TOKEN_ENV}: {e} (the supervisor sets it for every node it starts)"),
+    })?;
+    text.trim().parse::<u64>().map_err(|e| WireError::Token {
+        reason: format!("{TOKEN_ENV}: {e}"),
+    })
+}
+
 /// Identifier of one run: 1–32 characters of `[a-z0-9_-]`.
 ///
 /// It is the iceoryx2 prefix (`helirig_<id>_`) and the second component of every service name.
@@ -166,12 +184,18 @@ impl RunConfig {
 
     /// Ends the run's iceoryx2 domain: cleans dead nodes, and, when no node of the run is left,
     /// removes the domain's management segment, which iceoryx2 creates per prefix and never
-    /// removes by itself. Returns whether the segment was removed (false while a node is alive).
+    /// removes by itself. Returns whether the segment was removed (false while a node is alive,
+    /// or when there was none); [`RunConfig::close_domain_state`] tells the two apart.
     pub fn close_domain(&self) -> Result<bool, WireError> {
+        Ok(self.close_domain_state()? == DomainState::Removed)
+    }
+
+    /// [`RunConfig::close_domain`], saying what it found.
+    pub fn close_domain_state(&self) -> Result<DomainState, WireError> {
         self.cleanup_dead_nodes()?;
         let census = self.node_census()?;
         if census.alive + census.dead + census.other > 0 {
-            return Ok(false);
+            return Ok(DomainState::NodesLeft(census));
         }
         let config = self.iceoryx2_config()?;
         // SAFETY: iceoryx2 requires that no process uses this domain. The domain is this run's
@@ -182,11 +206,16 @@ impl RunConfig {
         #[allow(unsafe_code)]
         let removed =
             unsafe { iceoryx2::testing::remove_global_mgmt_segment::<Transport>(&config) };
-        removed.map_err(|e| WireError::Housekeeping {
+        let removed = removed.map_err(|e| WireError::Housekeeping {
             reason: format!(
                 "run {}: removing the domain segment failed: {e:?}",
                 self.run_id
             ),
+        })?;
+        Ok(if removed {
+            DomainState::Removed
+        } else {
+            DomainState::Gone
         })
     }
 
@@ -217,6 +246,18 @@ impl FromStr for RunConfig {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Ok(Self::new(RunId::new(s)?))
     }
+}
+
+/// What [`RunConfig::close_domain_state`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DomainState {
+    /// No node was left and the domain segment was removed now.
+    Removed,
+    /// No node was left and there was no domain segment (already closed).
+    Gone,
+    /// Nodes of the run are still there (alive, or dead and not cleanable, or in creation):
+    /// the domain stays.
+    NodesLeft(NodeCensus),
 }
 
 /// Node counts of one run, from [`RunConfig::node_census`].

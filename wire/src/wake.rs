@@ -2,8 +2,8 @@
 //! CPU (lockstep: the next sample is usually microseconds away), then a blocking wait on the
 //! node's wake event with a deadline.
 //!
-//! Measured on the 2-core development machine (`/work/notes` of the founding session): waking a
-//! sleeping process costs 40–90 µs per hop whatever the event mechanism, while a 50 µs spin with
+//! Measured on the 2-core development machine with a two-process prototype (founding session):
+//! waking a sleeping process costs 40–90 µs per hop whatever the event mechanism, while a 50 µs spin with
 //! `yield_now` between polls gives 7.8 µs per 4-hop tick; a spin without yielding starves the
 //! other processes on 2 cores. Real-time runs therefore block (spin 0), lockstep runs spin first;
 //! in real time a node that knows when its next input is due sleeps until shortly before and

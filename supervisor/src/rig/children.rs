@@ -29,15 +29,22 @@ pub struct NodeExit {
     pub counters: Option<serde_json::Value>,
 }
 
-/// Starts `exe` with `args` as node `name`. Its stdout (one JSON line of counters at exit) is
+/// Starts `exe` with `args` as node `name`, with the run token in its environment
+/// ([`wire::TOKEN_ENV`], never on the command line). Its stdout (one JSON line of counters at exit) is
 /// piped to the supervisor; its stderr is forwarded line by line to the terminal, and the last
 /// line is kept so that a failure can be quoted ([`NodeProcess::last_error`]).
 ///
 /// # Errors
 /// The spawn error.
-pub fn spawn(exe: &Path, name: &str, args: &[String]) -> std::io::Result<NodeProcess> {
+pub fn spawn(
+    exe: &Path,
+    name: &str,
+    args: &[String],
+    run_token: u64,
+) -> std::io::Result<NodeProcess> {
     let mut child = std::process::Command::new(exe)
         .args(args)
+        .env(wire::TOKEN_ENV, run_token.to_string())
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

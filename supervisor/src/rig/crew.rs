@@ -68,8 +68,6 @@ pub fn node_args(role: &str, opts: &RigOptions, config_json: &str, spin: Duratio
         role.into(),
         "--run".into(),
         opts.run.to_arg(),
-        "--token".into(),
-        opts.run_token.to_string(),
         "--config".into(),
         config_json.into(),
         "--spin-us".into(),
@@ -103,7 +101,7 @@ pub fn spawn_controller(
             if bumpless {
                 args.push("--bumpless".into());
             }
-            children::spawn(&opts.exe, &name, &args)
+            children::spawn(&opts.exe, &name, &args, opts.run_token)
         }
         Launch::External(cmd) => {
             let (program, rest) = cmd.split_first().ok_or_else(|| RigError::Spawn {
@@ -114,12 +112,10 @@ pub fn spawn_controller(
             args.extend([
                 "--run".into(),
                 opts.run.to_arg(),
-                "--token".into(),
-                opts.run_token.to_string(),
                 "--id".into(),
                 id.to_string(),
             ]);
-            children::spawn(std::path::Path::new(program), &name, &args)
+            children::spawn(std::path::Path::new(program), &name, &args, opts.run_token)
         }
     };
     spawned.map_err(|source| RigError::Spawn { name, source })

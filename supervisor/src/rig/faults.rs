@@ -14,7 +14,7 @@ pub fn tick_flags(faults: &[FaultEntry], k: u64, ts_s: f64) -> u32 {
             FaultKind::Delay => {
                 flags |= (f.ticks.min(TICK_DELAY_MASK) & TICK_DELAY_MASK) << TICK_DELAY_SHIFT;
             }
-            FaultKind::Kill | FaultKind::Nan => {}
+            FaultKind::Kill | FaultKind::Nan | FaultKind::Abort => {}
         }
     }
     flags

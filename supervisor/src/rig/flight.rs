@@ -151,6 +151,17 @@ impl Flight<'_> {
     /// SIGKILLs the nodes a `kill` fault names for tick `k`; the death is then handled at once.
     pub(crate) fn kill_faults(&mut self, k: u64, out: Out<'_>) {
         let ts = self.ts();
+        if self
+            .setup
+            .config
+            .faults
+            .iter()
+            .any(|f| f.kind == FaultKind::Abort && f.start_tick(ts) == k)
+        {
+            // The fault asked for: die as an abort does, with nothing cleaned up.
+            eprintln!("fault: the supervisor aborts at tick {k}");
+            std::process::abort();
+        }
         let kills: Vec<FaultNode> = self
             .setup
             .config
@@ -187,12 +198,11 @@ impl Flight<'_> {
                 Role::Estimator => {
                     let args =
                         crew::node_args("estimator", self.opts, &self.config_json, self.spin);
-                    children::spawn(&self.opts.exe, "estimator", &args).map_err(|source| {
-                        RigError::Spawn {
+                    children::spawn(&self.opts.exe, "estimator", &args, self.opts.run_token)
+                        .map_err(|source| RigError::Spawn {
                             name: "estimator".into(),
                             source,
-                        }
-                    })?
+                        })?
                 }
                 _ => crew::spawn_controller(
                     &self.crew.active.launch,

@@ -91,6 +91,9 @@ pub enum RigError {
         /// How long the supervisor waited.
         waited_s: f64,
     },
+    /// The run registry is not safe to use or cannot be written.
+    #[error(transparent)]
+    Registry(#[from] crate::registry::RegistryError),
     /// The run configuration could not be encoded for the nodes.
     #[error("run configuration: {0}")]
     Config(#[from] serde_json::Error),
@@ -99,10 +102,11 @@ pub enum RigError {
 /// What a flight produced.
 #[derive(Debug, Clone)]
 pub struct RigOutcome {
-    /// One record per finished tick, in order.
-    pub records: Vec<TickRecord>,
-    /// The loop latency of each applied tick split at its hops.
-    pub hops: Vec<assemble::Hops>,
+    /// The tracking metrics of every finished tick (the records themselves went to the
+    /// output callback as they came).
+    pub stats: crate::stats::TickStats,
+    /// Latency, jitter and the latency's hop split, as histograms.
+    pub timing: crate::stats::TimingStats,
     /// Ctrl-C (or SIGTERM) ended the run early.
     pub interrupted: bool,
     /// A node died and the run ended early: which and how.
@@ -189,6 +193,9 @@ pub fn fly(
         // An external controller is assumed to use the true state (see README).
         Launch::External(_) => Source::TrueState,
     };
+    // Registered before any iceoryx2 resource exists, so that whatever this process leaves
+    // behind if it dies is found by the next lookup (see `registry`).
+    let registration = crate::registry::Registration::new(opts.run.run_id.as_str())?;
     let node = ports::create_node(&opts.run, "supervisor")?;
     let names = ServiceNames::new(&opts.run.run_id);
     let ticks = ports::publisher(&ports::open_pubsub::<Tick>(&node, &names)?)?;
@@ -204,7 +211,9 @@ pub fn fly(
         estimates: ports::subscriber(&ports::open_pubsub::<Estimate>(&node, &names)?, buffer)?,
         commands: ports::subscriber(&ports::open_pubsub::<Command>(&node, &names)?, buffer)?,
         assembler: Assembler::default(),
-        records: Vec::with_capacity(cfg.ticks() as usize),
+        stats: crate::stats::TickStats::default(),
+        timing: crate::stats::TimingStats::default(),
+        flips: Vec::new(),
         latest_truth: None,
         last_command: HashMap::new(),
         run_token: opts.run_token,
@@ -228,10 +237,9 @@ pub fn fly(
             None
         }
     };
-    let _registration = crate::registry::Registration::new(opts.run.run_id.as_str());
 
     let spawn = |name: &str, args: &[String]| {
-        children::spawn(&opts.exe, name, args).map_err(|source| RigError::Spawn {
+        children::spawn(&opts.exe, name, args, opts.run_token).map_err(|source| RigError::Spawn {
             name: name.into(),
             source,
         })
@@ -344,18 +352,19 @@ pub fn fly(
     let rest = recorder.assembler.flush();
     recorder.emit(rest, out);
     let incomplete = recorder.assembler.incomplete;
-    let hops = std::mem::take(&mut recorder.assembler.hops);
-    let records = std::mem::take(&mut recorder.records);
-    Flight::swap_jumps(&mut swaps, &records);
+    Flight::swap_jumps(&mut swaps, &recorder.flips);
+    let stats = std::mem::take(&mut recorder.stats);
+    let timing = std::mem::take(&mut recorder.timing);
     drop((recorder, ticks, controls, injector, wakes, waiter, server));
     drop(node);
     let cleaned_nodes = opts.run.cleanup_dead_nodes().unwrap_or(0);
     if let Err(e) = opts.run.close_domain() {
         eprintln!("warning: {e}");
     }
+    drop(registration);
     Ok(RigOutcome {
-        records,
-        hops,
+        stats,
+        timing,
         interrupted,
         fatal,
         node_exits,

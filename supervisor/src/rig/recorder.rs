@@ -5,6 +5,7 @@
 use super::RigOutput;
 use super::assemble::Assembler;
 use crate::record::TickRecord;
+use crate::stats::{TickStats, TimingStats};
 use iceoryx2::port::subscriber::Subscriber;
 use std::collections::HashMap;
 use wire::ports::{Transport, receive_next};
@@ -17,7 +18,14 @@ pub(crate) struct Recorder {
     pub(crate) estimates: Subscriber<Transport, Estimate, ()>,
     pub(crate) commands: Subscriber<Transport, Command, ()>,
     pub(crate) assembler: Assembler,
-    pub(crate) records: Vec<TickRecord>,
+    /// The tracking metrics of the records so far (constant memory: records are handed out,
+    /// never kept).
+    pub(crate) stats: TickStats,
+    /// Latency, jitter and hop histograms.
+    pub(crate) timing: TimingStats,
+    /// (flip tick, largest |Δ applied input| across it, rad) wherever the applying controller
+    /// changed from one record to the next: one entry per swap.
+    pub(crate) flips: Vec<(u64, f64)>,
     /// The newest Truth taken in (guidance reads the vehicle's pose from it).
     pub(crate) latest_truth: Option<Truth>,
     /// Newest command per controller id (run token checked).
@@ -68,9 +76,22 @@ impl Recorder {
     }
 
     pub(crate) fn emit(&mut self, ready: Vec<TickRecord>, out: &mut dyn FnMut(RigOutput<'_>)) {
+        for h in self.assembler.hops.drain(..) {
+            self.timing.push_hops(&h);
+        }
         for r in ready {
             out(RigOutput::Record(&r));
-            self.records.push(r);
+            if let Some(prev) = self.stats.last()
+                && prev.tick + 1 == r.tick
+                && prev.controller_id != r.controller_id
+            {
+                let pair = [prev.clone(), r.clone()];
+                if let Some(jump) = super::swap::jump_at(&pair, r.tick) {
+                    self.flips.push((r.tick, jump));
+                }
+            }
+            self.timing.push(&r);
+            self.stats.push(&r);
         }
     }
 

@@ -6,7 +6,7 @@ use super::RigError;
 use super::crew::{self, Launch};
 use super::flight::{Flight, Out};
 use super::keys::{KeyAction, Keys};
-use super::swap::{Origin, Phase, Swap, SwapOrder, jump_at};
+use super::swap::{Origin, Phase, Swap, SwapOrder};
 use crate::summary::SwapSummary;
 use controller::Kind;
 use controller::runtime::Measurement as Source;
@@ -293,10 +293,11 @@ impl Flight<'_> {
         }
     }
 
-    /// Fills in the applied-input jump of every swap that happened.
-    pub(crate) fn swap_jumps(swaps: &mut [SwapSummary], records: &[crate::record::TickRecord]) {
+    /// Fills in the applied-input jump of every swap that happened, from the recorder's
+    /// `(flip tick, jump)` list.
+    pub(crate) fn swap_jumps(swaps: &mut [SwapSummary], flips: &[(u64, f64)]) {
         for s in swaps.iter_mut().filter(|s| s.ok) {
-            s.jump_rad = jump_at(records, s.tick);
+            s.jump_rad = flips.iter().find(|(t, _)| *t == s.tick).map(|(_, j)| *j);
         }
     }
 }

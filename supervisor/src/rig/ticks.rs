@@ -103,7 +103,7 @@ impl Flight<'_> {
                 // event wait is not used here: its timeout has the kernel's tick granularity.
                 self.recorder.drain(out)?;
             }
-            progress.update(k, self.recorder.records.last(), &self.recorder.records);
+            progress.update(k, self.recorder.stats.last(), self.recorder.stats.held());
         }
         let wall_time_s = t_start.elapsed().as_secs_f64();
         progress.finish();

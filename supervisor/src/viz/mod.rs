@@ -95,6 +95,13 @@ pub enum VizError {
     },
 }
 
+impl VizError {
+    /// Whether the user's file is at fault (a recording or `.rrd` that is missing or damaged).
+    pub fn is_user_error(&self) -> bool {
+        matches!(self, VizError::Recording(_) | VizError::Decode { .. })
+    }
+}
+
 /// How the stream ended.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct VizReport {

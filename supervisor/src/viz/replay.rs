@@ -5,12 +5,17 @@ use super::{RecordingInfo, Sink, Viz, VizError, VizReport};
 use crate::recording;
 use std::path::Path;
 
-/// Re-streams the recording at `file` to the sink that `sink` chooses for the run's scenario.
+/// Re-streams the recording at `file` to the sink that `sink` chooses for the run's scenario,
+/// one record at a time. A file that ends inside a record (a run killed while writing) replays
+/// the records before and reports where it was cut.
 ///
 /// # Errors
-/// [`VizError`] if the file cannot be read or the sink cannot be opened.
-pub fn replay(file: &Path, sink: impl FnOnce(&str) -> Sink) -> Result<VizReport, VizError> {
-    let (header, records) = recording::read(file)?;
+/// [`VizError`] if the file cannot be read or is not a recording, or the sink cannot be opened.
+pub fn replay(
+    file: &Path,
+    sink: impl FnOnce(&str) -> Sink,
+) -> Result<(VizReport, Option<recording::Cut>), VizError> {
+    let (header, mut reader) = recording::Reader::open(file)?;
     let config = header.config().map_err(|e| VizError::Decode {
         path: file.to_owned(),
         reason: format!("the recording's configuration: {e}"),
@@ -24,12 +29,32 @@ pub fn replay(file: &Path, sink: impl FnOnce(&str) -> Sink) -> Result<VizReport,
         run_id: header.run_id.clone(),
     };
     let mut viz = Viz::start(sink(&info.scenario), &info)?;
-    let (t0, k0) = records.first().map_or((0.0, 0), |r| (r.sim_time_s, r.tick));
-    viz.event(t0, k0, &format!("start (replay of {})", file.display()));
-    for r in &records {
-        viz.record_blocking(r);
-    }
-    let (t1, k1) = records.last().map_or((0.0, 0), |r| (r.sim_time_s, r.tick));
-    viz.event(t1, k1, &format!("stop: {} ticks replayed", records.len()));
-    viz.finish()
+    let mut first = true;
+    let mut last = (0.0, 0);
+    let mut count = 0u64;
+    let cut = loop {
+        match reader.next_record()? {
+            Ok(Some(r)) => {
+                if first {
+                    viz.event(
+                        r.sim_time_s,
+                        r.tick,
+                        &format!("start (replay of {})", file.display()),
+                    );
+                    first = false;
+                }
+                last = (r.sim_time_s, r.tick);
+                count += 1;
+                viz.record_blocking(&r);
+            }
+            Ok(None) => break None,
+            Err(cut) => break Some(cut),
+        }
+    };
+    let end = match &cut {
+        Some(c) => format!("stop: {count} ticks replayed, the file is {c}"),
+        None => format!("stop: {count} ticks replayed"),
+    };
+    viz.event(last.0, last.1, &end);
+    Ok((viz.finish()?, cut))
 }

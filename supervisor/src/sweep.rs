@@ -1,0 +1,93 @@
+//! Domains no registry entry accounts for: iceoryx2 segments of a helirig run whose supervisor
+//! never registered (a helirig from before registration came first, or a registry moved with
+//! `HELIRIG_RUN_DIR`). Their run ids are read off the names of this user's segments in
+//! `/dev/shm`, and each domain is closed through iceoryx2's own API ([`wire::RunConfig::
+//! close_domain`]: dead nodes, then the domain segment) — nothing is deleted by hand, and a
+//! domain with any node alive is left alone.
+
+use std::os::unix::fs::MetadataExt;
+use std::time::{Duration, SystemTime};
+
+/// Where POSIX shared memory lives on Linux.
+const SHM_DIR: &str = "/dev/shm";
+
+/// A domain is only swept when its newest segment is older than this: a starting run creates
+/// its domain segment a moment before its first node, and must not be swept in that moment.
+const MIN_AGE: Duration = Duration::from_secs(10);
+
+/// The run id in an iceoryx2 segment name of a helirig run: `helirig_<run id>_<40 hex>…`.
+pub fn run_id_of(file_name: &str) -> Option<&str> {
+    let rest = file_name.strip_prefix("helirig_")?;
+    let bytes = rest.as_bytes();
+    (1..rest.len()).find_map(|i| {
+        let hash = bytes.get(i + 1..i + 41)?;
+        let ends = matches!(bytes.get(i + 41), None | Some(b'_' | b'.'));
+        (bytes[i] == b'_' && ends && hash.iter().all(u8::is_ascii_hexdigit)).then(|| &rest[..i])
+    })
+}
+
+/// Run ids of this user's helirig segments in `/dev/shm` whose newest segment is older than
+/// [`MIN_AGE`], sorted, without duplicates.
+pub fn stale_run_ids() -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(SHM_DIR) else {
+        return Vec::new();
+    };
+    let me = rustix::process::geteuid().as_raw();
+    let now = SystemTime::now();
+    let mut newest: std::collections::BTreeMap<String, SystemTime> = Default::default();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let (Some(id), Ok(meta)) = (run_id_of(&name), e.metadata()) else {
+            continue;
+        };
+        if meta.uid() != me {
+            continue;
+        }
+        let t = meta.modified().unwrap_or(now);
+        let slot = newest.entry(id.to_owned()).or_insert(t);
+        *slot = (*slot).max(t);
+    }
+    newest
+        .into_iter()
+        .filter(|(_, t)| now.duration_since(*t).unwrap_or_default() >= MIN_AGE)
+        .map(|(id, _)| id)
+        .collect()
+}
+
+/// Closes the domain of every stale run id not in `registered`; returns the ids closed.
+pub fn sweep(registered: &[String]) -> Vec<String> {
+    let mut closed = Vec::new();
+    for id in stale_run_ids() {
+        if registered.contains(&id) {
+            continue;
+        }
+        let Ok(run_id) = wire::RunId::new(&id) else {
+            continue;
+        };
+        if let Ok(true) = wire::RunConfig::new(run_id).close_domain() {
+            closed.push(id);
+        }
+    }
+    closed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::run_id_of;
+
+    #[test]
+    fn the_run_id_is_read_off_a_segment_name() {
+        let hash = "0354a209029e7d094a819e2d4030ea331e6caaf0";
+        assert_eq!(
+            run_id_of(&format!("helirig_nds-dnllsax3f471_{hash}_1584568840.data")),
+            Some("nds-dnllsax3f471")
+        );
+        assert_eq!(
+            run_id_of(&format!("helirig_my_run_{hash}.service")),
+            Some("my_run")
+        );
+        assert_eq!(run_id_of(&format!("helirig_x_{hash}")), Some("x"));
+        assert_eq!(run_id_of("helirig_short_abc.data"), None);
+        assert_eq!(run_id_of(&format!("proto_x_{hash}")), None);
+    }
+}
