@@ -144,34 +144,51 @@ fn solve(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<CareSol
     })
 }
 
-/// An eigenvalue of `H = [A −G; −Q −Aᵀ]` with |Re λ| ≤ 1e-7·‖H‖_F (above the √ε·‖H‖
-/// perturbation of a defective imaginary pair under unstructured QR), if any.
+/// An eigenvalue of `H = [A −G; −Q −Aᵀ]` with |Re λ| ≤ 1e-7·‖H_σ‖_F (above the √ε·‖H‖
+/// perturbation of a defective imaginary pair under unstructured QR), if any. `H_σ =
+/// [A −σG; −Q/σ −Aᵀ]` is H balanced by the similarity diag(I, σI) of [`equilibration`]: the
+/// threshold must not scale with a ‖G‖ of 1e20 that the balancing removes (H∞ at tiny γ).
 fn imaginary_axis_eigenvalue(
     a: &DMatrix<f64>,
     g: &DMatrix<f64>,
     q: &DMatrix<f64>,
 ) -> Option<Complex<f64>> {
     let n = a.nrows();
+    let sigma = equilibration(a, g, q);
     let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
     h.view_mut((0, 0), (n, n)).copy_from(a);
-    h.view_mut((0, n), (n, n)).copy_from(&(-g));
-    h.view_mut((n, 0), (n, n)).copy_from(&(-q));
+    h.view_mut((0, n), (n, n)).copy_from(&(-g * sigma));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-q / sigma));
     h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
     let thr = 1e-7 * h.norm();
     let eigs = dense::eigenvalues("real Schur decomposition of the Hamiltonian", &h).ok()?;
     eigs.into_iter().find(|e| e.re.abs() <= thr)
 }
 
+/// The σ of the equilibrated equation `AᵀY + YA − Y(σG)Y + Q/σ = 0` (X = σY): `√(‖Q‖/‖G‖)`
+/// when both are nonzero (‖σG‖ = ‖Q/σ‖), else the one nonzero term brought to ‖A‖ (Q = 0
+/// arises in H∞ synthesis with G ~ γ⁻² huge), else 1.
+fn equilibration(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> f64 {
+    let (na, ng, nq) = (dense::fro(a), dense::fro(g), dense::fro(q));
+    let na = if na > 0.0 { na } else { 1.0 };
+    let sigma = match (ng > 0.0, nq > 0.0) {
+        (true, true) => (nq / ng).sqrt(),
+        (true, false) => na / ng,
+        (false, true) => nq / na,
+        (false, false) => 1.0,
+    };
+    if sigma.is_finite() && sigma > 0.0 {
+        sigma
+    } else {
+        1.0
+    }
+}
+
 /// The sign-function solver proper.
 fn solve_sign(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<CareSolution> {
     let n = a.nrows();
-    // Equilibrate: X = σY with AᵀY + YA − Y(σG)Y + Q/σ = 0, σ = √(‖Q‖/‖G‖).
-    let (ng, nq) = (dense::fro(g), dense::fro(q));
-    let sigma = if ng > 0.0 && nq > 0.0 {
-        (nq / ng).sqrt()
-    } else {
-        1.0
-    };
+    // Equilibrate: X = σY with AᵀY + YA − Y(σG)Y + Q/σ = 0.
+    let sigma = equilibration(a, g, q);
     let (gs, qs) = (g * sigma, q / sigma);
     // J·H = [−Q −Aᵀ; −A G] is symmetric for the Hamiltonian H = [A −G; −Q −Aᵀ].
     let mut jh = DMatrix::<f64>::zeros(2 * n, 2 * n);

@@ -5,6 +5,7 @@ use super::common::{
     d12_scaling, d21_scaling, is_psd, require_hurwitz, require_zero, riccati_error,
     spectral_radius_product,
 };
+use super::gamma::{GammaIteration, GammaOptions, bisect, check_gamma, gamma_floor};
 use super::plant::GeneralizedPlant;
 use crate::{Domain, LtiError, Result, StateSpace, care, dense, norms};
 use nalgebra::DMatrix;
@@ -37,47 +38,6 @@ pub struct HinfStateFeedback {
     pub x: DMatrix<f64>,
     /// The γ it was built for.
     pub gamma: f64,
-}
-
-/// Settings of the γ-iteration.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GammaOptions {
-    /// Stop when `γ_hi − γ_lo ≤ rel_tol · γ_hi` (default 1e-3).
-    pub rel_tol: f64,
-    /// The controller returned is built at `margin · γ_hi` (default 1.01: 1 % above the
-    /// optimum keeps `I − γ⁻²Y∞X∞` and the controller's fast poles well conditioned).
-    pub margin: f64,
-    /// A known infeasible γ (default 0: none).
-    pub gamma_lower: f64,
-    /// A known feasible γ (default: 1.001 × the H∞ norm of the H2-optimal closed loop).
-    pub gamma_upper: Option<f64>,
-    /// Iteration cap of the bisection (default 100).
-    pub max_iterations: usize,
-}
-
-impl Default for GammaOptions {
-    fn default() -> Self {
-        Self {
-            rel_tol: 1e-3,
-            margin: 1.01,
-            gamma_lower: 0.0,
-            gamma_upper: None,
-            max_iterations: 100,
-        }
-    }
-}
-
-/// Result of a γ-iteration: the bracket of γ_opt and the design built above it.
-#[derive(Debug, Clone)]
-pub struct GammaIteration<T> {
-    /// Smallest γ found feasible (γ_opt ≤ this, within `rel_tol`).
-    pub gamma_opt: f64,
-    /// Largest γ found infeasible (or the given lower bound).
-    pub gamma_lower: f64,
-    /// Feasibility tests made (including the bracket's).
-    pub iterations: usize,
-    /// The design at `margin · gamma_opt`.
-    pub design: T,
 }
 
 /// The normalized problem: `ũ = R1^{1/2}u`, `ỹ = R2^{-1/2}y` so that D̃12ᵀD̃12 = I and
@@ -260,6 +220,13 @@ pub fn hinf_state_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<HinfState
 /// numerics disagree), until `γ_hi − γ_lo ≤ rel_tol·γ_hi`. The controller is built at
 /// `margin · γ_hi`. (Doyle et al. 1989, §V; the same scheme as MATLAB `hinfsyn`.)
 ///
+/// The search has a floor, [`super::GAMMA_FLOOR_REL`] × the plant's γ scale
+/// `max(‖B̃1‖/‖B̃2‖, ‖C̃1‖/‖C̃2‖)` of the normalized plant (where the γ⁻² terms of the Riccati
+/// equations balance the γ-free ones): the bracket never starts below it (an H2 design whose
+/// closed-loop norm is 0 to rounding gives no usable upper bound), and a problem feasible at
+/// the floor ends there with `gamma_opt = gamma_floor`, `gamma_lower = 0` (γ_opt = 0, as for
+/// python-control's `TestHinf` plant, where SLICOT SB10AD reports 8.5e-9 and the same K).
+///
 /// # Errors
 /// The rank / zero conditions of [`hinf_central`] (checked first, so an ill-posed problem is
 /// named, not bisected), the H2 design's errors when no upper bound is given, and
@@ -283,7 +250,7 @@ pub fn hinfsyn(
     p: &GeneralizedPlant,
     options: &GammaOptions,
 ) -> Result<GammaIteration<HinfSynthesis>> {
-    normalize(p, true)?;
+    let (pn, _, _) = normalize(p, true)?;
     let upper = match options.gamma_upper {
         Some(g) => g,
         None => {
@@ -291,12 +258,14 @@ pub fn hinfsyn(
             1.001 * norms::hinf_norm(&super::closed_loop(p, &h2.controller)?)?.value
         }
     };
-    let (lo, hi, iterations) = bisect(options, upper, |g| hinf_central(p, g).map(|_| ()))?;
-    let design = hinf_central(p, options.margin * hi)?;
+    let floor = gamma_floor(&[ratio(&pn.b1, &pn.b2), ratio(&pn.c1, &pn.c2)]);
+    let br = bisect(options, upper, floor, |g| hinf_central(p, g).map(|_| ()))?;
+    let design = hinf_central(p, options.margin * br.hi)?;
     Ok(GammaIteration {
-        gamma_opt: hi,
-        gamma_lower: lo,
-        iterations,
+        gamma_opt: br.hi,
+        gamma_lower: br.lo,
+        gamma_floor: floor,
+        iterations: br.tests,
         design,
     })
 }
@@ -322,7 +291,7 @@ pub fn hinf_state_feedback_opt(
     p: &GeneralizedPlant,
     options: &GammaOptions,
 ) -> Result<GammaIteration<HinfStateFeedback>> {
-    normalize(p, false)?;
+    let (pn, _, _) = normalize(p, false)?;
     let upper = match options.gamma_upper {
         Some(g) => g,
         None => {
@@ -330,83 +299,22 @@ pub fn hinf_state_feedback_opt(
             1.001 * norms::hinf_norm(&super::closed_loop_state_feedback(p, &h2.f)?)?.value
         }
     };
-    let (lo, hi, iterations) = bisect(options, upper, |g| hinf_state_feedback(p, g).map(|_| ()))?;
-    let design = hinf_state_feedback(p, options.margin * hi)?;
+    let floor = gamma_floor(&[ratio(&pn.b1, &pn.b2)]);
+    let br = bisect(options, upper, floor, |g| {
+        hinf_state_feedback(p, g).map(|_| ())
+    })?;
+    let design = hinf_state_feedback(p, options.margin * br.hi)?;
     Ok(GammaIteration {
-        gamma_opt: hi,
-        gamma_lower: lo,
-        iterations,
+        gamma_opt: br.hi,
+        gamma_lower: br.lo,
+        gamma_floor: floor,
+        iterations: br.tests,
         design,
     })
 }
 
-fn check_gamma(gamma: f64) -> Result<()> {
-    if gamma.is_finite() && gamma > 0.0 {
-        Ok(())
-    } else {
-        Err(LtiError::Argument {
-            name: "γ",
-            value: gamma,
-            reason: "must be positive and finite",
-        })
-    }
-}
-
-/// Bisection of a monotone feasibility test; returns `(γ_lo, γ_hi, tests)`.
-fn bisect(
-    options: &GammaOptions,
-    upper: f64,
-    feasible: impl Fn(f64) -> Result<()>,
-) -> Result<(f64, f64, usize)> {
-    if !(options.rel_tol > 0.0 && options.rel_tol < 1.0) {
-        return Err(LtiError::Argument {
-            name: "rel_tol",
-            value: options.rel_tol,
-            reason: "must be in (0, 1)",
-        });
-    }
-    check_gamma(upper)?;
-    let mut tests = 0;
-    let mut hi = upper;
-    let mut last_err = None;
-    let mut found = false;
-    for _ in 0..20 {
-        tests += 1;
-        match feasible(hi) {
-            Ok(()) => {
-                found = true;
-                break;
-            }
-            Err(e) => {
-                last_err = Some(e);
-                hi *= 2.0;
-            }
-        }
-    }
-    if !found {
-        return Err(LtiError::NoSolution {
-            equation: HINFSYN,
-            reason: format!(
-                "no feasible γ found up to {hi:.3e} (last failure: {})",
-                last_err.map(|e| e.to_string()).unwrap_or_default()
-            ),
-        });
-    }
-    let mut lo = options.gamma_lower.max(0.0);
-    while hi - lo > options.rel_tol * hi {
-        if tests >= options.max_iterations {
-            return Err(LtiError::NoConvergence {
-                algorithm: "H∞ γ-iteration (bisection)",
-                iterations: options.max_iterations,
-            });
-        }
-        let mid = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
-        tests += 1;
-        if feasible(mid).is_ok() {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Ok((lo, hi, tests))
+/// `‖num‖_F / ‖den‖_F` (∞ when only the denominator vanishes, 0 when both do).
+fn ratio(num: &DMatrix<f64>, den: &DMatrix<f64>) -> f64 {
+    let (a, b) = (num.norm(), den.norm());
+    if a == 0.0 { 0.0 } else { a / b }
 }

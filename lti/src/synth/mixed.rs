@@ -1,7 +1,8 @@
 //! Mixed H2/H∞ design over the family of central H∞ controllers: minimize
 //! `α‖T∞‖∞² + β‖T₂‖₂²` over γ, with both norms measured on the actual closed loop.
 
-use super::hinf::{GammaOptions, HinfSynthesis, hinf_central, hinfsyn};
+use super::gamma::GammaOptions;
+use super::hinf::{HinfSynthesis, hinf_central, hinfsyn};
 use super::plant::{Channel, GeneralizedPlant};
 use crate::{LtiError, Result, norms};
 

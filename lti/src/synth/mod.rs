@@ -9,15 +9,17 @@
 //! Control*, Prentice Hall 1996, ch. 14–17.
 
 mod common;
+mod gamma;
 mod h2;
 mod hinf;
 mod mixed;
 mod plant;
 
+pub use gamma::{GAMMA_FLOOR_REL, GammaIteration, GammaOptions};
 pub use h2::{H2StateFeedback, H2Synthesis, h2_state_feedback, h2syn};
 pub use hinf::{
-    GammaIteration, GammaOptions, HinfStateFeedback, HinfSynthesis, hinf_central,
-    hinf_state_feedback, hinf_state_feedback_opt, hinfsyn,
+    HinfStateFeedback, HinfSynthesis, hinf_central, hinf_state_feedback, hinf_state_feedback_opt,
+    hinfsyn,
 };
 pub use mixed::{MixedOptions, MixedPoint, MixedSynthesis, mixed_evaluate, mixed_h2hinf};
 pub use plant::{Channel, Dims, GeneralizedPlant, closed_loop, closed_loop_state_feedback};
