@@ -33,6 +33,33 @@ pub(crate) fn eigenvalues(algorithm: &'static str, m: &DMatrix<f64>) -> Result<V
     Ok(s.complex_eigenvalues().iter().copied().collect())
 }
 
+/// Eigenvalues of a real quasi-upper-triangular (real Schur) matrix T from its 1×1 and 2×2
+/// diagonal blocks (a 2×2 block with a nonzero subdiagonal entry).
+pub(crate) fn quasi_triangular_eigenvalues(t: &DMatrix<f64>) -> Vec<Complex<f64>> {
+    let n = t.nrows();
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        if i + 1 < n && t[(i + 1, i)] != 0.0 {
+            let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
+            let mean = 0.5 * (a + d);
+            let disc = 0.25 * (a - d) * (a - d) + b * c;
+            if disc >= 0.0 {
+                out.push(Complex::new(mean + disc.sqrt(), 0.0));
+                out.push(Complex::new(mean - disc.sqrt(), 0.0));
+            } else {
+                out.push(Complex::new(mean, (-disc).sqrt()));
+                out.push(Complex::new(mean, -(-disc).sqrt()));
+            }
+            i += 2;
+        } else {
+            out.push(Complex::new(t[(i, i)], 0.0));
+            i += 1;
+        }
+    }
+    out
+}
+
 /// Largest modulus of a set of eigenvalues (0 for none).
 pub(crate) fn spectral_radius(eigs: &[Complex<f64>]) -> f64 {
     eigs.iter().fold(0.0_f64, |acc, z| acc.max(z.norm()))

@@ -9,6 +9,7 @@ pub mod c2d;
 pub mod care;
 pub mod check;
 pub mod dare;
+mod dd;
 mod dense;
 pub mod eig;
 pub mod error;

@@ -70,10 +70,21 @@ pub fn dlyap(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 
 /// Unchecked core of [`lyap`] (Q already symmetric): returns X and its relative residual.
 pub(crate) fn solve_continuous(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<(DMatrix<f64>, f64)> {
-    let n = a.nrows();
     let (u, t) = dense::schur("real Schur decomposition of A (Lyapunov)", a)?;
-    let f = -(u.transpose() * q * &u);
-    let blocks = diagonal_blocks(&t);
+    solve_continuous_schur(a, &u, &t, q)
+}
+
+/// [`solve_continuous`] on a given real Schur form `A = U T Uᵀ` (the Newton refinement of the
+/// CARE also reads A's eigenvalues off T).
+pub(crate) fn solve_continuous_schur(
+    a: &DMatrix<f64>,
+    u: &DMatrix<f64>,
+    t: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, f64)> {
+    let n = a.nrows();
+    let f = -(u.transpose() * q * u);
+    let blocks = diagonal_blocks(t);
     let mut y = DMatrix::<f64>::zeros(n, n);
     for &(ri, bi) in blocks.iter().rev() {
         // C_i = F[rᵢ, :] − T[rᵢ, after i] · Y[after i, :]
@@ -103,7 +114,7 @@ pub(crate) fn solve_continuous(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<(DM
             y.view_mut((ri, rj), (bi, bj)).copy_from(&yij);
         }
     }
-    let x = dense::symmetrize(&(&u * y * u.transpose()));
+    let x = dense::symmetrize(&(u * y * u.transpose()));
     let ax = a * &x;
     let res = &ax + ax.transpose() + q;
 

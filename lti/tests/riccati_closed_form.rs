@@ -196,3 +196,28 @@ fn bad_arguments_are_named() {
         Err(LtiError::NonFinite { name: "A", .. })
     ));
 }
+
+/// Double integrator, Q = diag(1, 0), R = r: X = [[bc/r, b], [b, c]] with b = √r,
+/// c = √(2r·b) (from the (1,1), (2,2) and (1,2) entries of the CARE, no cancellation), over
+/// cheap to expensive control. The term-wise residual must stay near ε.
+#[test]
+fn care_double_integrator_from_cheap_to_expensive_control() -> Result<(), LtiError> {
+    let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+    let bm = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+    let q = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]);
+    for e in -8..=8 {
+        let r = 10f64.powi(e);
+        let b = r.sqrt();
+        let c = (2.0 * r * b).sqrt();
+        let want = DMatrix::from_row_slice(2, 2, &[b * c / r, b, b, c]);
+        let sol = care::care(&a, &bm, &q, &s(r), None)?;
+        let err = (&sol.x - &want).norm() / want.norm();
+        assert!(err < 1e-14, "r = {r:e}: relative error {err:e}");
+        assert!(
+            sol.residual_rel < 1e-14,
+            "r = {r:e}: residual {:e}",
+            sol.residual_rel
+        );
+    }
+    Ok(())
+}
