@@ -14,6 +14,10 @@ const EQUATION: &str = "CARE";
 const SIGN_MAX_ITER: usize = 100;
 /// Largest relative asymmetry of the X read off the sign function before symmetrization.
 const SYMMETRY_TOL: f64 = 1e-4;
+/// The relative shift of A for the fallback start (see `shifted_start`).
+const SHIFT: f64 = 1e-3;
+/// The least relative closed-loop margin of a solution found from the fallback start.
+const FALLBACK_MARGIN: f64 = 1e-10;
 
 /// The stabilizing solution of a CARE and what was checked about it.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,8 +56,16 @@ pub struct CareSolution {
 ///   (1968)) in correction form, `(A − BK)ᵀΔ + Δ(A − BK) + res(X) = 0`, with the quadratic
 ///   term formed as `WWᵀ`, `W = (XB + S)L⁻ᵀ` — never as `X·G·X` — so that its rounding error is
 ///   relative to ‖XGX‖ and not to ‖G‖‖X‖² (which is what loses digits when R is small).
-///   Steps run while the term-wise [`CareSolution::residual_rel`] is above `n·ε` and falls at
-///   least 2×, at most 10 steps (typically 1–2; 3–5 when R ≲ 1e-6·‖BᵀB‖).
+///   The residual is evaluated in compensated (double-double) arithmetic. Steps run while the
+///   term-wise [`CareSolution::residual_rel`] is above `n·ε` and each correction is at most
+///   half the previous one (at most 10; typically 1–2).
+/// * Which method runs when: the sign function + Newton above always; if the sign function
+///   fails (Hamiltonian eigenvalues so close to the imaginary axis that sign(H) is not
+///   resolved, e.g. CAREX #11), the sign function of the problem with A + 10⁻³‖A‖I gives a
+///   start whose closed loop is stable with margin, and up to 80 Newton steps (linear
+///   convergence near the axis) refine it on the original data; that result is kept only if
+///   its closed-loop margin exceeds 1e-10·max|λ|, otherwise the sign function's diagnosis is
+///   returned.
 ///
 /// # Errors
 /// As [`care_indefinite`], plus `NoSolution` if R is not positive definite.
@@ -218,17 +230,52 @@ fn solve(
     quad: &Quadratic<'_>,
 ) -> Result<CareSolution> {
     let attempt = sign::solve_sign(a_red, g, q_red).and_then(|(x0, iterations)| {
-        let mut sol = refine::refine(a, q, quad, x0)?;
+        let mut sol = refine::refine(a, q, quad, x0, refine::NORMAL)?;
         sol.iterations = iterations;
         Ok(sol)
     });
-    attempt.map_err(
-        |err| match sign::imaginary_axis_eigenvalue(a_red, g, q_red) {
-            Some(lambda) => LtiError::NoSolution {
-                equation: EQUATION,
-                reason: format!("Hamiltonian has eigenvalues on the imaginary axis (λ = {lambda})"),
-            },
-            None => err,
+    let first = match attempt {
+        Ok(sol) => return Ok(sol),
+        Err(e) => e,
+    };
+    let diagnosed = match sign::imaginary_axis_eigenvalue(a_red, g, q_red) {
+        Some(lambda) => LtiError::NoSolution {
+            equation: EQUATION,
+            reason: format!("Hamiltonian has eigenvalues on the imaginary axis (λ = {lambda})"),
         },
-    )
+        None => first,
+    };
+    shifted_start(a_red, g, q_red)
+        .and_then(|(x0, iterations)| {
+            let mut sol = refine::refine(a, q, quad, x0, refine::FALLBACK)?;
+            sol.iterations = iterations;
+            Ok(sol)
+        })
+        .ok()
+        .filter(robustly_stable)
+        .ok_or(diagnosed)
+}
+
+/// Whether the closed loop's margin is above [`FALLBACK_MARGIN`] × its largest |λ|: from the
+/// shifted start, Newton also creeps towards a boundary solution when no stabilizing one
+/// exists (an undamped mode unobservable from Q), ending with a margin at rounding level.
+fn robustly_stable(sol: &CareSolution) -> bool {
+    let size = dense::spectral_radius(&sol.closed_loop_eigenvalues);
+    sol.max_real_part < -FALLBACK_MARGIN * size
+}
+
+/// A stabilizing start when the sign function fails (Hamiltonian eigenvalues so close to the
+/// imaginary axis that sign(H) is not resolved, SciPy's CAREX #11): the stabilizing solution
+/// X_δ of the equation with A + δI, δ = [`SHIFT`]·‖A‖ (its closed loop A + δI − GX_δ is
+/// stable, so A − GX_δ has a margin of at least δ); Newton–Kleinman on the original data from
+/// there. The result passes the same residual and stability checks as any other.
+fn shifted_start(
+    a_red: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    q_red: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, usize)> {
+    let n = a_red.nrows();
+    let delta = SHIFT * dense::fro(a_red).max(f64::MIN_POSITIVE);
+    let shifted = a_red + DMatrix::<f64>::identity(n, n) * delta;
+    sign::solve_sign(&shifted, g, q_red)
 }

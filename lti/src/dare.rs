@@ -1,14 +1,23 @@
 //! The discrete algebraic Riccati equation (LQR / Kalman filter design) by the
-//! structure-preserving doubling algorithm with Newton–Hewer refinement.
+//! structure-preserving doubling algorithm with Newton–Hewer refinement; singular R and
+//! indefinite weights through Newton–Hewer from a regularized start.
 
-use crate::{LtiError, Result, check, dense, lyap};
+mod doubling;
+mod refine;
+
+use crate::{LtiError, Result, check, dense};
 use nalgebra::{Complex, DMatrix};
+use refine::Data;
 
 const EQUATION: &str = "DARE";
 /// Iteration cap of the doubling algorithm (it converges quadratically: ~10–30 steps).
 const SDA_MAX_ITER: usize = 100;
-/// Newton–Hewer refinement steps after the doubling algorithm.
-const NEWTON_STEPS: usize = 2;
+/// Newton–Hewer steps after the doubling algorithm.
+const NEWTON_STEPS: usize = 10;
+/// Newton–Hewer steps from a regularized start (singular R, indefinite Q − SR⁻¹Sᵀ).
+const FALLBACK_NEWTON_STEPS: usize = 60;
+/// Relative size of the regularization of R and of Q − SR⁻¹Sᵀ for that start.
+const REGULARIZATION: f64 = 1e-6;
 
 /// The stabilizing solution of a DARE and what was checked about it.
 #[derive(Debug, Clone, PartialEq)]
@@ -87,37 +96,24 @@ pub fn dare(
         None => DMatrix::zeros(n, m),
     };
 
-    // Eliminate the cross term: Ã = A − BR⁻¹Sᵀ, Q̃ = Q − SR⁻¹Sᵀ, G = BR⁻¹Bᵀ.
-    let rinv_st = dense::spd_solve(EQUATION, "R", &r, &s.transpose())?;
-    let rinv_bt = dense::spd_solve(EQUATION, "R", &r, &b.transpose())?;
-    let a_t = a - b * &rinv_st;
-    let q_t = dense::symmetrize(&(&q - &s * &rinv_st));
-    let g = dense::symmetrize(&(b * &rinv_bt));
-
-    let (mut x, iterations) = doubling(&a_t, &g, &q_t)?;
-
-    // Newton–Hewer refinement in correction form.
-    let mut eval = Evaluation::new(a, b, &q, &r, &s, &x)?;
-    for _ in 0..NEWTON_STEPS {
-        if eval.residual_rel <= f64::EPSILON {
-            break;
+    let d = Data {
+        a,
+        b,
+        q: &q,
+        r: &r,
+        s: &s,
+    };
+    let (x, eval, iterations) = match start(&d) {
+        Ok((x0, iterations)) => {
+            let (x, eval, _) = refine::refine(&d, x0, NEWTON_STEPS)?;
+            (x, eval, iterations)
         }
-        let ac = a - b * &eval.k;
-        let Ok((delta, _)) = lyap::solve_discrete(&ac.transpose(), &eval.res) else {
-            break;
-        };
-        let x_new = dense::symmetrize(&(&x + delta));
-        let Ok(eval_new) = Evaluation::new(a, b, &q, &r, &s, &x_new) else {
-            break;
-        };
-        if eval_new.residual_rel < eval.residual_rel {
-            x = x_new;
-            eval = eval_new;
-        } else {
-            break;
+        Err(first) => {
+            let (x0, iterations) = regularized_start(&d).map_err(|_| first.clone())?;
+            let (x, eval, _) = refine::refine(&d, x0, FALLBACK_NEWTON_STEPS).map_err(|_| first)?;
+            (x, eval, iterations)
         }
-    }
-
+    };
     dense::check_residual(EQUATION, eval.residual_rel, n)?;
     let ac = a - b * &eval.k;
     let closed_loop_eigenvalues = dense::eigenvalues("real Schur decomposition of A − BK", &ac)?;
@@ -141,90 +137,82 @@ pub fn dare(
     })
 }
 
-/// The doubling iteration; returns the limit of Hₖ and the iteration count.
-fn doubling(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
-    let n = a.nrows();
-    let mut ak = a.clone();
-    let mut gk = g.clone();
-    let mut hk = q.clone();
-    let eye = DMatrix::<f64>::identity(n, n);
-    let diverged = |why: &str| LtiError::NoSolution {
-        equation: EQUATION,
-        reason: format!(
-            "no stabilizing solution found: the doubling algorithm broke down ({why}); an unstable \
-             mode is not stabilizable, the symplectic pencil has eigenvalues on the unit circle, \
-             or the problem is too ill-conditioned for double precision"
-        ),
-    };
-    for it in 1..=SDA_MAX_ITER {
-        let w = &eye + &gk * &hk;
-        let mut rhs = DMatrix::<f64>::zeros(n, 2 * n);
-        rhs.columns_mut(0, n).copy_from(&ak);
-        rhs.columns_mut(n, n).copy_from(&gk);
-        let sol = dense::solve("I + GₖHₖ", &w, &rhs)
-            .map_err(|_| diverged("I + GₖHₖ singular to working precision"))?;
-        let w_a = sol.columns(0, n);
-        let w_g = sol.columns(n, n);
-        let h_next = dense::symmetrize(&(&hk + ak.transpose() * (&hk * w_a)));
-        let g_next = dense::symmetrize(&(&gk + &ak * (w_g * ak.transpose())));
-        let a_next = &ak * w_a;
-        if check::finite("H", &h_next).is_err() || check::finite("A", &a_next).is_err() {
-            return Err(diverged("non-finite iterate"));
-        }
-        let change = dense::fro(&(&h_next - &hk));
-        let size = dense::fro(&h_next);
-        if size > 1e150 {
-            return Err(diverged("‖Hₖ‖ unbounded"));
-        }
-        hk = h_next;
-        gk = g_next;
-        ak = a_next;
-        if change <= 1e-14 * size || size == 0.0 {
-            return Ok((hk, it));
-        }
-    }
-    Err(LtiError::NoConvergence {
-        algorithm: "DARE structure-preserving doubling",
-        iterations: SDA_MAX_ITER,
-    })
+/// Solves the descriptor DARE `AᵀXA − EᵀXE − (AᵀXB + S)(BᵀXB + R)⁻¹(BᵀXA + Sᵀ) + Q = 0`
+/// for the stabilizing X (the pencil `A − BK − λE` Schur stable), as SciPy's
+/// `solve_discrete_are(…, e, s)` and python-control's `dare(A, B, Q, R, S, E)`.
+///
+/// * Shapes: as [`dare`], E n×n nonsingular. Returns X and `K = (BᵀXB + R)⁻¹(BᵀXA + Sᵀ)`.
+/// * Algorithm: `Y = EᵀXE` solves [`dare`] with `(E⁻¹A, E⁻¹B, Q, R, S)` (the same K); then
+///   `X = E⁻ᵀYE⁻¹`. A singular E is refused (SciPy refuses it too).
+///
+/// # Errors
+/// As [`dare`], plus [`LtiError::Singular`] for an E singular to working precision.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// let one = |v: f64| DMatrix::from_element(1, 1, v);
+/// // E = 2 halves A and B: Y = 4X solves the DARE of (0.25, 0.5, 1, 1).
+/// let sol = lti::dare::dare_descriptor(&one(0.5), &one(1.0), &one(1.0), &one(1.0), None, &one(2.0))?;
+/// let y = lti::dare::dare(&one(0.25), &one(0.5), &one(1.0), &one(1.0), None)?;
+/// assert!((4.0 * sol.x[(0, 0)] - y.x[(0, 0)]).abs() < 1e-14);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn dare_descriptor(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    s: Option<&DMatrix<f64>>,
+    e: &DMatrix<f64>,
+) -> Result<DareSolution> {
+    let n = check::square("A", a)?;
+    check::shape("E", e, n, n, "states × states, nonsingular")?;
+    check::finite("E", e)?;
+    let lu = dense::lu("E", e)?;
+    let ea = lu.solve(a).ok_or(LtiError::Singular { name: "E" })?;
+    let eb = lu.solve(b).ok_or(LtiError::Singular { name: "E" })?;
+    let mut sol = dare(&ea, &eb, q, r, s)?;
+    let einv = lu.try_inverse().ok_or(LtiError::Singular { name: "E" })?;
+    sol.x = dense::symmetrize(&(einv.transpose() * &sol.x * &einv));
+    Ok(sol)
 }
 
-/// Gain, residual and relative residual of the DARE at a candidate X (original data).
-struct Evaluation {
-    k: DMatrix<f64>,
-    res: DMatrix<f64>,
-    residual_rel: f64,
+/// The doubling algorithm on the data with the cross term eliminated: `Ã = A − BR⁻¹Sᵀ`,
+/// `G = BR⁻¹Bᵀ`, `Q̃ = Q − SR⁻¹Sᵀ` (R must be positive definite).
+fn start(d: &Data<'_>) -> Result<(DMatrix<f64>, usize)> {
+    let rinv_st = dense::spd_solve(EQUATION, "R", d.r, &d.s.transpose())?;
+    let rinv_bt = dense::spd_solve(EQUATION, "R", d.r, &d.b.transpose())?;
+    let a_t = d.a - d.b * &rinv_st;
+    let q_t = dense::symmetrize(&(d.q - d.s * &rinv_st));
+    let g = dense::symmetrize(&(d.b * &rinv_bt));
+    doubling::doubling(&a_t, &g, &q_t)
 }
 
-impl Evaluation {
-    fn new(
-        a: &DMatrix<f64>,
-        b: &DMatrix<f64>,
-        q: &DMatrix<f64>,
-        r: &DMatrix<f64>,
-        s: &DMatrix<f64>,
-        x: &DMatrix<f64>,
-    ) -> Result<Self> {
-        let xb = x * b;
-        let rr = dense::symmetrize(&(r + b.transpose() * &xb));
-        let cross = a.transpose() * &xb + s; // AᵀXB + S
-        let k = dense::spd_solve(EQUATION, "BᵀXB + R", &rr, &cross.transpose())?;
-        let axa = a.transpose() * x * a;
-        let ck = &cross * &k;
-        let res = dense::symmetrize(&(&axa - x - &ck + q));
-        let nx = dense::fro(x);
-        let denom = (dense::fro(a).powi(2) + 1.0) * nx
-            + dense::fro(&cross) * dense::fro(&k)
-            + dense::fro(q);
-        let residual_rel = if denom > 0.0 {
-            dense::fro(&res) / denom
-        } else {
-            0.0
-        };
-        Ok(Self {
-            k,
-            res,
-            residual_rel,
-        })
+/// A start for Newton–Hewer when [`start`] fails (R singular, or the doubling breaks down on an
+/// indefinite Q − SR⁻¹Sᵀ): the doubling algorithm on `R + μI`, `μ` = [`REGULARIZATION`] ×
+/// (‖R‖ + ‖B‖²‖Q‖), with `Q − S(R + μI)⁻¹Sᵀ` shifted to be positive definite. Its solution is
+/// stabilizing for the regularized problem; Newton–Hewer on the original data then converges
+/// to the original stabilizing solution when it exists and the regularization is small against
+/// the original closed loop's stability margin (checked afterwards like any solution).
+fn regularized_start(d: &Data<'_>) -> Result<(DMatrix<f64>, usize)> {
+    let m = d.r.nrows();
+    let n = d.a.nrows();
+    let scale = dense::fro(d.r) + dense::fro(d.b).powi(2) * dense::fro(d.q);
+    let mu = REGULARIZATION * if scale > 0.0 { scale } else { 1.0 };
+    let r_reg = d.r + DMatrix::<f64>::identity(m, m) * mu;
+    let rinv_st = dense::spd_solve(EQUATION, "R + μI", &r_reg, &d.s.transpose())?;
+    let rinv_bt = dense::spd_solve(EQUATION, "R + μI", &r_reg, &d.b.transpose())?;
+    let a_t = d.a - d.b * &rinv_st;
+    let mut q_t = dense::symmetrize(&(d.q - d.s * &rinv_st));
+    let lmin = nalgebra::SymmetricEigen::new(q_t.clone())
+        .eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    if lmin < 0.0 {
+        let shift = -lmin + REGULARIZATION * dense::fro(&q_t).max(f64::MIN_POSITIVE);
+        q_t += DMatrix::<f64>::identity(n, n) * shift;
     }
+    let g = dense::symmetrize(&(d.b * &rinv_bt));
+    doubling::doubling(&a_t, &g, &q_t)
 }

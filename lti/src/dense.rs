@@ -9,13 +9,27 @@ pub(crate) fn schur_cap(n: usize) -> usize {
     100 * n.max(1) + 100
 }
 
+/// Deflation tolerances tried in turn, in units of ε: nalgebra's Francis QR deflates a
+/// subdiagonal entry below `tol·(|tₖₖ| + |tₖ₊₁,ₖ₊₁|)` and has no exceptional shifts, so on some
+/// badly scaled matrices (SciPy's CAREX #6, n = 30) it stagnates with entries near ε; a
+/// slightly larger tolerance (16ε: a backward error of 16ε) then converges.
+const DEFLATION_TOLERANCES: [f64; 3] = [1.0, 16.0, 256.0];
+
+/// nalgebra's real Schur decomposition with an iteration cap per attempt, retried with the
+/// larger [`DEFLATION_TOLERANCES`] when it does not converge.
+pub(crate) fn try_schur(m: &DMatrix<f64>, cap: usize) -> Option<Schur<f64, nalgebra::Dyn>> {
+    DEFLATION_TOLERANCES
+        .iter()
+        .find_map(|k| Schur::try_new(m.clone(), k * f64::EPSILON, cap))
+}
+
 /// Real Schur form `M = Q T Qᵀ` with an iteration cap; returns `(Q, T)`.
 pub(crate) fn schur(
     algorithm: &'static str,
     m: &DMatrix<f64>,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
     let cap = schur_cap(m.nrows());
-    Schur::try_new(m.clone(), f64::EPSILON, cap)
+    try_schur(m, cap)
         .map(Schur::unpack)
         .ok_or(LtiError::NoConvergence {
             algorithm,
@@ -26,7 +40,7 @@ pub(crate) fn schur(
 /// Eigenvalues of a real square matrix (via the capped real Schur form).
 pub(crate) fn eigenvalues(algorithm: &'static str, m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     let cap = schur_cap(m.nrows());
-    let s = Schur::try_new(m.clone(), f64::EPSILON, cap).ok_or(LtiError::NoConvergence {
+    let s = try_schur(m, cap).ok_or(LtiError::NoConvergence {
         algorithm,
         iterations: cap,
     })?;

@@ -2,7 +2,7 @@
 //! modal quantities shown to users: natural frequency and damping, continuous or discrete.
 
 use crate::{Domain, LtiError, Result, check};
-use nalgebra::{Complex, DMatrix, Schur};
+use nalgebra::{Complex, DMatrix};
 
 /// Iteration cap for the QR algorithm behind the real Schur form (LAPACK uses 30·n sweeps per
 /// eigenvalue; this is comfortably more for the sizes used here).
@@ -26,12 +26,11 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     if a.is_empty() {
         return Ok(Vec::new());
     }
-    let schur = Schur::try_new(a.clone(), f64::EPSILON, SCHUR_MAX_ITERATIONS).ok_or(
-        LtiError::NoConvergence {
+    let schur =
+        crate::dense::try_schur(a, SCHUR_MAX_ITERATIONS).ok_or(LtiError::NoConvergence {
             algorithm: "real Schur decomposition (eigenvalues)",
             iterations: SCHUR_MAX_ITERATIONS,
-        },
-    )?;
+        })?;
     let mut ev: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
     sort_eigenvalues(&mut ev);
     Ok(ev)

@@ -17,6 +17,7 @@ pub mod lyap;
 pub mod norms;
 pub mod sim;
 pub mod ss;
+pub mod sylvester;
 pub mod synth;
 
 pub use error::LtiError;

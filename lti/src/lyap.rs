@@ -68,6 +68,76 @@ pub fn dlyap(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     Ok(x)
 }
 
+/// Solves the descriptor Lyapunov equation `A X Eᵀ + E X Aᵀ + Q = 0` (python-control's
+/// `lyap(A, Q, None, E)`, SLICOT SG03AD) for a nonsingular E.
+///
+/// * Shapes: A, E n×n, Q n×n symmetric; X n×n symmetric.
+/// * Algorithm: with `Ã = E⁻¹A` the equation is `ÃX + XÃᵀ + E⁻¹QE⁻ᵀ = 0`, solved by [`lyap`]
+///   (accurate while E is well conditioned; a singular E is refused).
+///
+/// # Errors
+/// As [`lyap`], plus [`LtiError::Singular`] for E singular to working precision.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// let one = |v: f64| DMatrix::from_element(1, 1, v);
+/// // −1·x·2 + 2·x·(−1) + 1 = 0 → x = 1/4.
+/// let x = lti::lyap::lyap_descriptor(&one(-1.0), &one(1.0), &one(2.0))?;
+/// assert!((x[(0, 0)] - 0.25).abs() < 1e-15);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn lyap_descriptor(
+    a: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    e: &DMatrix<f64>,
+) -> Result<DMatrix<f64>> {
+    let (ea, eqe) = descriptor_reduce(a, q, e)?;
+    lyap(&ea, &eqe)
+}
+
+/// Solves the descriptor Stein equation `A X Aᵀ − E X Eᵀ + Q = 0` (python-control's
+/// `dlyap(A, Q, None, E)`, SLICOT SG03AD) for a nonsingular E, via
+/// `ÃXÃᵀ − X + E⁻¹QE⁻ᵀ = 0`, `Ã = E⁻¹A`, by [`dlyap`].
+///
+/// # Errors
+/// As [`dlyap`], plus [`LtiError::Singular`] for E singular to working precision.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// let one = |v: f64| DMatrix::from_element(1, 1, v);
+/// // x − 4x + 3 = 0 → x = 1.
+/// let x = lti::lyap::dlyap_descriptor(&one(1.0), &one(3.0), &one(2.0))?;
+/// assert!((x[(0, 0)] - 1.0).abs() < 1e-15);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn dlyap_descriptor(
+    a: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    e: &DMatrix<f64>,
+) -> Result<DMatrix<f64>> {
+    let (ea, eqe) = descriptor_reduce(a, q, e)?;
+    dlyap(&ea, &eqe)
+}
+
+/// `(E⁻¹A, E⁻¹QE⁻ᵀ)` for the descriptor Lyapunov equations.
+fn descriptor_reduce(
+    a: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    e: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = check::square("A", a)?;
+    check::shape("E", e, n, n, "states × states, nonsingular")?;
+    check::finite("E", e)?;
+    let q = dense::symmetric_input("Q", q, n, "states × states, symmetric")?;
+    let lu = dense::lu("E", e)?;
+    let ea = lu.solve(a).ok_or(LtiError::Singular { name: "E" })?;
+    let eq = lu.solve(&q).ok_or(LtiError::Singular { name: "E" })?;
+    let eqe = lu
+        .solve(&eq.transpose())
+        .ok_or(LtiError::Singular { name: "E" })?;
+    Ok((ea, dense::symmetrize(&eqe)))
+}
+
 /// Unchecked core of [`lyap`] (Q already symmetric): returns X and its relative residual.
 pub(crate) fn solve_continuous(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<(DMatrix<f64>, f64)> {
     let (u, t) = dense::schur("real Schur decomposition of A (Lyapunov)", a)?;

@@ -6,10 +6,24 @@ use crate::dd::{self, Dd};
 use crate::{LtiError, Result, dense, lyap};
 use nalgebra::{Complex, DMatrix};
 
-/// Most Newton steps after the sign function.
-const MAX_NEWTON_STEPS: usize = 10;
-/// A step is taken only if it is at most this fraction of the previous one.
-const MIN_DECREASE: f64 = 0.5;
+/// How long to refine: most steps, and the largest ratio of a step to the previous one.
+#[derive(Clone, Copy)]
+pub(super) struct Budget {
+    pub steps: usize,
+    pub min_decrease: f64,
+}
+
+/// After the sign function: quadratic convergence, so each step at most half the previous.
+pub(super) const NORMAL: Budget = Budget {
+    steps: 10,
+    min_decrease: 0.5,
+};
+/// From the shifted fallback start: near a double root of the Riccati operator (Hamiltonian
+/// eigenvalues at the imaginary axis) Newton converges only linearly, with ratio ½.
+pub(super) const FALLBACK: Budget = Budget {
+    steps: 80,
+    min_decrease: 0.95,
+};
 /// A step is kept only if the term-wise residual grows at most this much.
 const MAX_GROWTH: f64 = 2.0;
 
@@ -79,6 +93,7 @@ pub(super) fn refine(
     q: &DMatrix<f64>,
     quad: &Quadratic<'_>,
     x0: DMatrix<f64>,
+    budget: Budget,
 ) -> Result<CareSolution> {
     let n = a.nrows();
     let target = n.max(1) as f64 * f64::EPSILON;
@@ -88,7 +103,7 @@ pub(super) fn refine(
     let mut steps = 0;
     let mut last_step = f64::INFINITY;
     let mut eigs: Option<Vec<Complex<f64>>> = None;
-    while steps < MAX_NEWTON_STEPS && eval.residual_rel > target {
+    while steps < budget.steps && eval.residual_rel > target {
         let act = eval.closed_loop.transpose();
         let Ok((u, t)) = dense::schur("real Schur decomposition of (A − GX)ᵀ", &act) else {
             break;
@@ -108,7 +123,7 @@ pub(super) fn refine(
             break;
         };
         let size = dense::fro(&delta);
-        let shrinking = size <= MIN_DECREASE * last_step; // false for NaN
+        let shrinking = size <= budget.min_decrease * last_step; // false for NaN
         if !shrinking || size <= f64::EPSILON * dense::fro(&x) {
             break;
         }

@@ -2,6 +2,9 @@
 //! diagnosis of imaginary-axis eigenvalues when it fails.
 
 use super::{EQUATION, SIGN_MAX_ITER, SYMMETRY_TOL};
+
+/// A relative change of the sign iterate below this that no longer decreases is stagnation.
+const STAGNATION: f64 = 1e-6;
 use crate::{LtiError, Result, check, dense};
 use nalgebra::{Complex, DMatrix};
 
@@ -120,8 +123,20 @@ pub(super) fn solve_sign(
 
 /// Matrix sign function of a Hamiltonian H by the scaled Newton iteration in Byers' symmetric
 /// form: given `JH` (symmetric), iterates `W ← (W/c + c·JW⁻¹J)/2`, `W = J·Zₖ`, and returns
-/// `J·sign(H)` and the iteration count.
+/// `J·sign(H)` and the iteration count. Determinantal scaling can wander for eigenvalues very
+/// close to the imaginary axis (a tiny det gives c ≈ 1e-8 and the iterates never settle:
+/// SciPy's CAREX #11); if the scaled iteration does not converge in [`SIGN_MAX_ITER`] steps it
+/// is restarted unscaled, which converges in about log₂(1/dist) + 10 steps.
 fn sign_symmetric(jh: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
+    match sign_iteration(jh, true) {
+        Ok(found) => Ok(found),
+        Err(_) => sign_iteration(jh, false).map(|(w, it)| (w, it + SIGN_MAX_ITER)),
+    }
+}
+
+/// One run of the Newton sign iteration, with determinantal scaling until the iterates settle
+/// (`scaled`) or without it.
+fn sign_iteration(jh: &DMatrix<f64>, scaled: bool) -> Result<(DMatrix<f64>, usize)> {
     let dim = jh.nrows();
     let n = dim / 2;
     let on_axis = |detail: &str| LtiError::NoSolution {
@@ -129,11 +144,14 @@ fn sign_symmetric(jh: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
         reason: format!("Hamiltonian has eigenvalues on the imaginary axis ({detail})"),
     };
     let mut z = jh.clone();
-    let mut scaling = true;
+    let mut scaling = scaled;
     let mut polish = false;
+    let mut last_rel_change = f64::INFINITY;
     for it in 1..=SIGN_MAX_ITER {
-        let lu = dense::lu("sign-function iterate", &z)
-            .map_err(|_| on_axis("singular sign-function iterate"))?;
+        // No relative pivot guard here: an eigenvalue ε from the imaginary axis makes an
+        // iterate nearly singular for a step (SciPy's CAREX #11 at 2.5e-8), and the iteration
+        // recovers from it; a truly singular or overflowing iterate still stops it.
+        let lu = nalgebra::LU::new(z.clone());
         let m = lu
             .try_inverse()
             .ok_or_else(|| on_axis("singular sign-function iterate"))?;
@@ -164,12 +182,19 @@ fn sign_symmetric(jh: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
         if polish {
             return Ok((z, it));
         }
-        if change <= 1e-2 * size {
+        let rel_change = change / size;
+        if rel_change <= 1e-10 {
+            polish = true; // one more step squares the error
+        } else if !scaling && rel_change <= STAGNATION && rel_change >= last_rel_change {
+            // Stagnation at the rounding level of an ill-conditioned sign function (eigenvalues
+            // near the imaginary axis): the Newton refinement of X takes it from here, and the
+            // checks of sign(H)² = I and of the residual still judge the result.
+            return Ok((z, it));
+        }
+        if rel_change <= 1e-2 {
             scaling = false; // quadratic convergence from here; scaling would only disturb it
         }
-        if change <= 1e-10 * size {
-            polish = true; // one more step squares the error
-        }
+        last_rel_change = rel_change;
     }
     Err(on_axis(&format!(
         "sign iteration did not converge in {SIGN_MAX_ITER} iterations"
