@@ -1,16 +1,68 @@
-//! System norms of stable state-space models: H2 (through the controllability Gramian) and H∞
-//! (Boyd–Balakrishnan / Bruinsma–Steinbuch Hamiltonian iteration), with the peak frequency.
+//! System norms of state-space models: H2 (through the controllability Gramian), H∞ and L∞
+//! (Boyd–Balakrishnan / Bruinsma–Steinbuch Hamiltonian iteration) with the peak frequency;
+//! ∞ for poles on or beyond the stability boundary (as python-control's `norm`), and the
+//! `*_stable` variants that return an error there instead.
+
+mod hinf;
 
 use crate::{Domain, LtiError, Result, StateSpace, check, dense, lyap};
-use nalgebra::{Complex, DMatrix, LU, SVD};
 
 const H2: &str = "H2 norm";
 const HINF: &str = "H∞ norm";
-/// Relative tolerance of the H∞ iteration: the result γ satisfies γ ≤ ‖G‖∞ ≤ (1 + 2·TOL)γ.
-const HINF_TOL: f64 = 1e-10;
-const HINF_MAX_ITER: usize = 50;
-/// Points of the logarithmic frequency grid that seeds the H∞ lower bound.
-const GRID_POINTS: usize = 60;
+/// A pole counts as on the stability boundary within this relative distance:
+/// `|Re λ| ≤ tol·max(1, |λ|)` (continuous), `||λ| − 1| ≤ tol` (discrete).
+pub const BOUNDARY_TOL: f64 = 1e-10;
+
+/// Where a model's poles are, as the norms need it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stability {
+    /// Every pole strictly inside the stability region (beyond [`BOUNDARY_TOL`]).
+    Stable,
+    /// A pole on the boundary (within [`BOUNDARY_TOL`]); its frequency, rad/s.
+    Boundary {
+        /// |Im λ| (continuous) or |arg z|/Ts (discrete) of that pole.
+        frequency_rad_s: f64,
+    },
+    /// A pole beyond the boundary and none on it; the frequency of the most unstable one.
+    Unstable {
+        /// |Im λ| (continuous) or |arg z|/Ts (discrete) of that pole.
+        frequency_rad_s: f64,
+    },
+}
+
+/// Classifies the poles of a model (eigenvalues of A by the capped real Schur form).
+///
+/// # Errors
+/// [`LtiError::NoConvergence`] (Schur).
+pub fn stability(sys: &StateSpace) -> Result<Stability> {
+    let eigs = dense::eigenvalues("real Schur decomposition of A", sys.a())?;
+    let (distance, freq): (Vec<f64>, Vec<f64>) = match sys.domain() {
+        Domain::Continuous => eigs
+            .iter()
+            .map(|z| (z.re / z.norm().max(1.0), z.im.abs()))
+            .unzip(),
+        Domain::Discrete { ts_s } => eigs
+            .iter()
+            .map(|z| (z.norm() - 1.0, z.arg().abs() / ts_s))
+            .unzip(),
+    };
+    if let Some(i) = distance.iter().position(|d| d.abs() <= BOUNDARY_TOL) {
+        return Ok(Stability::Boundary {
+            frequency_rad_s: freq[i],
+        });
+    }
+    let worst = distance
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| **d > 0.0)
+        .max_by(|x, y| x.1.total_cmp(y.1));
+    Ok(match worst {
+        Some((i, _)) => Stability::Unstable {
+            frequency_rad_s: freq[i],
+        },
+        None => Stability::Stable,
+    })
+}
 
 /// The H∞ norm and where it is attained.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,7 +74,32 @@ pub struct HinfNorm {
     pub peak_frequency_rad_s: f64,
 }
 
-/// The H2 norm of a stable model.
+/// The H2 norm; `f64::INFINITY` for a model with a pole on or beyond the stability boundary
+/// or a continuous model with D ≠ 0 (as python-control's `norm(sys, 2)`).
+///
+/// * Otherwise as [`h2_norm_stable`].
+///
+/// # Errors
+/// Lyapunov and Schur errors only.
+///
+/// ```
+/// use lti::StateSpace;
+/// use nalgebra::DMatrix;
+/// let one = |v: f64| DMatrix::from_element(1, 1, v);
+/// // 1/(1 − s): unstable, ‖G‖₂ = ∞.
+/// let sys = StateSpace::continuous(one(1.0), one(1.0), one(-1.0))?;
+/// assert_eq!(lti::norms::h2_norm(&sys)?, f64::INFINITY);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn h2_norm(sys: &StateSpace) -> Result<f64> {
+    let proper = matches!(sys.domain(), Domain::Discrete { .. }) || check::max_abs(sys.d()) == 0.0;
+    if !proper || stability(sys)? != Stability::Stable {
+        return Ok(f64::INFINITY);
+    }
+    h2_norm_stable(sys)
+}
+
+/// The H2 norm of a stable model, an error otherwise.
 ///
 /// * Continuous: `‖G‖₂² = trace(C W Cᵀ)` with `AW + WAᵀ + BBᵀ = 0`; requires D = 0.
 /// * Discrete: `‖G‖₂² = trace(C W Cᵀ + DDᵀ)` with `AWAᵀ − W + BBᵀ = 0`.
@@ -39,10 +116,10 @@ pub struct HinfNorm {
 /// // 1/(s + 2): ‖G‖₂ = 1/√(2·2) = 0.5.
 /// let one = |v: f64| DMatrix::from_element(1, 1, v);
 /// let sys = StateSpace::continuous(one(-2.0), one(1.0), one(1.0))?;
-/// assert!((lti::norms::h2_norm(&sys)? - 0.5).abs() < 1e-14);
+/// assert!((lti::norms::h2_norm_stable(&sys)? - 0.5).abs() < 1e-14);
 /// # Ok::<(), lti::LtiError>(())
 /// ```
-pub fn h2_norm(sys: &StateSpace) -> Result<f64> {
+pub fn h2_norm_stable(sys: &StateSpace) -> Result<f64> {
     let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
     let bbt = b * b.transpose();
     let squared = match sys.domain() {
@@ -66,7 +143,7 @@ pub fn h2_norm(sys: &StateSpace) -> Result<f64> {
     Ok(squared.max(0.0).sqrt())
 }
 
-/// The H∞ norm of a stable model and its peak frequency.
+/// The H∞ norm of a stable model and its peak frequency, an error otherwise.
 ///
 /// * Continuous: the quadratically convergent two-step algorithm of Boyd & Balakrishnan, "A
 ///   regularity result for the singular values of a transfer matrix and a quadratically
@@ -92,59 +169,69 @@ pub fn h2_norm(sys: &StateSpace) -> Result<f64> {
 /// let (z, wn) = (0.1, 3.0);
 /// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -wn * wn, -2.0 * z * wn]);
 /// let sys = StateSpace::continuous(a, DMatrix::from_row_slice(2, 1, &[0.0, wn * wn]), DMatrix::from_row_slice(1, 2, &[1.0, 0.0]))?;
-/// let h = lti::norms::hinf_norm(&sys)?;
+/// let h = lti::norms::hinf_norm_stable(&sys)?;
 /// assert!((h.value - 1.0 / (2.0 * z * (1.0 - z * z).sqrt())).abs() < 1e-8);
 /// assert!((h.peak_frequency_rad_s - wn * (1.0 - 2.0 * z * z).sqrt()).abs() < 1e-4);
 /// # Ok::<(), lti::LtiError>(())
 /// ```
-pub fn hinf_norm(sys: &StateSpace) -> Result<HinfNorm> {
+pub fn hinf_norm_stable(sys: &StateSpace) -> Result<HinfNorm> {
     require_stable(HINF, sys)?;
-    let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
-    match sys.domain() {
-        Domain::Continuous => {
-            let eval = |w: f64| sigma_max_continuous(a, b, c, d, w);
-            let (value, w) = hinf_iteration(a, b, c, d, &eval)?;
+    hinf::core(sys)
+}
+
+/// The H∞ norm; `value = ∞` for a model with a pole on or beyond the stability boundary (not
+/// in H∞), with `peak_frequency_rad_s` that pole's frequency. Otherwise as
+/// [`hinf_norm_stable`].
+///
+/// # Errors
+/// As [`hinf_norm_stable`] for stable models, Schur errors.
+///
+/// ```
+/// use lti::StateSpace;
+/// use nalgebra::DMatrix;
+/// // 1/(s² + 1): poles ±j, ‖G‖∞ = ∞ at ω = 1.
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]);
+/// let sys = StateSpace::continuous(a, DMatrix::from_row_slice(2, 1, &[0.0, 1.0]), DMatrix::from_row_slice(1, 2, &[1.0, 0.0]))?;
+/// let h = lti::norms::hinf_norm(&sys)?;
+/// assert!(h.value.is_infinite() && (h.peak_frequency_rad_s - 1.0).abs() < 1e-12);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn hinf_norm(sys: &StateSpace) -> Result<HinfNorm> {
+    match stability(sys)? {
+        Stability::Stable => hinf::core(sys),
+        Stability::Boundary { frequency_rad_s } | Stability::Unstable { frequency_rad_s } => {
             Ok(HinfNorm {
-                value,
-                peak_frequency_rad_s: w,
+                value: f64::INFINITY,
+                peak_frequency_rad_s: frequency_rad_s,
             })
         }
-        Domain::Discrete { ts_s } => {
-            let n = a.nrows();
-            let api = a + DMatrix::<f64>::identity(n, n);
-            let ami = a - DMatrix::<f64>::identity(n, n);
-            let singular = |_| LtiError::NoSolution {
-                equation: HINF,
-                reason: "A + I is singular (pole at z = −1): bilinear transform undefined".into(),
-            };
-            let lu = dense::lu("A + I", &api).map_err(singular)?;
-            let inv = lu
-                .try_inverse()
-                .ok_or(LtiError::Singular { name: "A + I" })?;
-            let sqrt2 = std::f64::consts::SQRT_2;
-            let ac = &inv * ami;
-            let bc = &inv * b * sqrt2;
-            let cc = c * &inv * sqrt2;
-            let dc = d - c * &inv * b;
-            let eval = |w: f64| {
-                let theta = if w.is_finite() {
-                    2.0 * w.atan()
-                } else {
-                    std::f64::consts::PI
-                };
-                sigma_max_discrete(a, b, c, d, theta)
-            };
-            let (value, w) = hinf_iteration(&ac, &bc, &cc, &dc, &eval)?;
-            let theta = if w.is_finite() {
-                2.0 * w.atan()
-            } else {
-                std::f64::consts::PI
-            };
-            Ok(HinfNorm {
-                value,
-                peak_frequency_rad_s: theta / ts_s,
-            })
-        }
+    }
+}
+
+/// The L∞ norm `sup_ω σ_max(G(jω))` (or on the unit circle): the H∞ norm for stable models,
+/// finite for unstable ones without boundary poles (python-control's `norm(sys, 'inf')`,
+/// SLICOT AB13DD), ∞ with a pole on the boundary. Same algorithm as [`hinf_norm_stable`],
+/// which needs no stability, only no pole on the imaginary axis (unit circle).
+///
+/// # Errors
+/// As [`hinf_norm_stable`] (a discrete pole at z = −1 is on the boundary: ∞, not an error).
+///
+/// ```
+/// use lti::StateSpace;
+/// use nalgebra::DMatrix;
+/// let one = |v: f64| DMatrix::from_element(1, 1, v);
+/// // 1/(1 − s): |G(jω)| = 1/√(1 + ω²), L∞ norm 1 at ω = 0.
+/// let sys = StateSpace::continuous(one(1.0), one(1.0), one(-1.0))?;
+/// assert!((lti::norms::linf_norm(&sys)?.value - 1.0).abs() < 1e-12);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn linf_norm(sys: &StateSpace) -> Result<HinfNorm> {
+    match stability(sys)? {
+        Stability::Boundary { frequency_rad_s } => Ok(HinfNorm {
+            value: f64::INFINITY,
+            peak_frequency_rad_s: frequency_rad_s,
+        }),
+        _ => hinf::core(sys),
     }
 }
 
@@ -169,165 +256,4 @@ fn require_stable(equation: &'static str, sys: &StateSpace) -> Result<()> {
             reason: format!("system unstable ({what}): the norm is infinite"),
         })
     }
-}
-
-/// The Boyd–Balakrishnan / Bruinsma–Steinbuch iteration on a stable continuous realization;
-/// `eval(ω)` returns σ_max(G(jω)) (ω = ∞ allowed). Returns (norm, peak ω).
-fn hinf_iteration(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    c: &DMatrix<f64>,
-    d: &DMatrix<f64>,
-    eval: &dyn Fn(f64) -> Result<f64>,
-) -> Result<(f64, f64)> {
-    let poles = dense::eigenvalues("real Schur decomposition of A", a)?;
-    let mut best = (eval(f64::INFINITY)?, f64::INFINITY);
-    let try_at = |w: f64, best: &mut (f64, f64)| -> Result<()> {
-        let s = eval(w)?;
-        if s > best.0 {
-            *best = (s, w);
-        }
-        Ok(())
-    };
-    try_at(0.0, &mut best)?;
-    let mags: Vec<f64> = poles
-        .iter()
-        .map(|p| p.norm())
-        .filter(|m| *m > 0.0)
-        .collect();
-    for &w in &mags {
-        try_at(w, &mut best)?;
-    }
-    let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = mags.iter().copied().fold(0.0_f64, f64::max);
-    if lo.is_finite() && hi > 0.0 {
-        let (l0, l1) = ((lo / 100.0).ln(), (hi * 100.0).ln());
-        for i in 0..GRID_POINTS {
-            try_at(
-                (l0 + (l1 - l0) * i as f64 / (GRID_POINTS - 1) as f64).exp(),
-                &mut best,
-            )?;
-        }
-    }
-    if best.0 == 0.0 {
-        return Ok((0.0, 0.0)); // G ≡ 0 on the tested points and D = 0: B or C is zero
-    }
-    for _ in 0..HINF_MAX_ITER {
-        let gamma = (1.0 + 2.0 * HINF_TOL) * best.0;
-        let h = hamiltonian(a, b, c, d, gamma)?;
-        let eigs = dense::eigenvalues("real Schur decomposition of the H∞ Hamiltonian", &h)?;
-        let thr = 1e-7 * h.norm().max(f64::MIN_POSITIVE);
-        let mut ws: Vec<f64> = eigs
-            .iter()
-            .filter(|e| e.re.abs() <= thr)
-            .map(|e| e.im)
-            .collect();
-        if ws.is_empty() {
-            return Ok(best);
-        }
-        ws.sort_by(f64::total_cmp);
-        let before = best.0;
-        for pair in ws.windows(2) {
-            try_at(((pair[0] + pair[1]) * 0.5).abs(), &mut best)?;
-        }
-        if best.0 <= before {
-            return Ok(best); // spurious near-axis eigenvalues only: no larger σ anywhere
-        }
-    }
-    Err(LtiError::NoConvergence {
-        algorithm: "H∞ norm Hamiltonian iteration",
-        iterations: HINF_MAX_ITER,
-    })
-}
-
-/// The Hamiltonian whose imaginary eigenvalues jω are the frequencies where σ(G(jω)) = γ:
-/// with R = DᵀD − γ²I, S = DDᵀ − γ²I,
-/// `H = [A − BR⁻¹DᵀC, −γBR⁻¹Bᵀ; γCᵀS⁻¹C, −Aᵀ + CᵀDR⁻¹Bᵀ]`.
-fn hamiltonian(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    c: &DMatrix<f64>,
-    d: &DMatrix<f64>,
-    gamma: f64,
-) -> Result<DMatrix<f64>> {
-    let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
-    let g2 = gamma * gamma;
-    let r = d.transpose() * d - DMatrix::<f64>::identity(m, m) * g2;
-    let s = d * d.transpose() - DMatrix::<f64>::identity(p, p) * g2;
-    let mut rhs = DMatrix::<f64>::zeros(m, n + n);
-    rhs.columns_mut(0, n).copy_from(&(d.transpose() * c));
-    rhs.columns_mut(n, n).copy_from(&b.transpose());
-    let rinv = dense::solve("DᵀD − γ²I", &r, &rhs)?;
-    let sinv_c = dense::solve("DDᵀ − γ²I", &s, c)?;
-    let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
-    h.view_mut((0, 0), (n, n))
-        .copy_from(&(a - b * rinv.columns(0, n)));
-    h.view_mut((0, n), (n, n))
-        .copy_from(&(b * rinv.columns(n, n) * (-gamma)));
-    h.view_mut((n, 0), (n, n))
-        .copy_from(&(c.transpose() * sinv_c * gamma));
-    h.view_mut((n, n), (n, n))
-        .copy_from(&(-a.transpose() + c.transpose() * d * rinv.columns(n, n)));
-    Ok(h)
-}
-
-/// σ_max(C(jωI − A)⁻¹B + D); ω = ∞ gives σ_max(D).
-fn sigma_max_continuous(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    c: &DMatrix<f64>,
-    d: &DMatrix<f64>,
-    w: f64,
-) -> Result<f64> {
-    if !w.is_finite() {
-        return sigma_max(&d.map(|v| Complex::new(v, 0.0)));
-    }
-    frequency_response(a, b, c, d, Complex::new(0.0, w))
-}
-
-/// σ_max(C(e^{jθ}I − A)⁻¹B + D).
-fn sigma_max_discrete(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    c: &DMatrix<f64>,
-    d: &DMatrix<f64>,
-    theta: f64,
-) -> Result<f64> {
-    frequency_response(a, b, c, d, Complex::new(theta.cos(), theta.sin()))
-}
-
-/// σ_max(C(zI − A)⁻¹B + D) at a complex point z that is not a pole.
-fn frequency_response(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    c: &DMatrix<f64>,
-    d: &DMatrix<f64>,
-    z: Complex<f64>,
-) -> Result<f64> {
-    let n = a.nrows();
-    let mut m = a.map(|v| Complex::new(-v, 0.0));
-    for i in 0..n {
-        m[(i, i)] += z;
-    }
-    let bz = b.map(|v| Complex::new(v, 0.0));
-    let x = LU::new(m)
-        .solve(&bz)
-        .ok_or(LtiError::Singular { name: "zI − A" })?;
-    let g = c.map(|v| Complex::new(v, 0.0)) * x + d.map(|v| Complex::new(v, 0.0));
-    sigma_max(&g)
-}
-
-/// Largest singular value of a complex matrix (iteration-capped SVD).
-fn sigma_max(g: &DMatrix<Complex<f64>>) -> Result<f64> {
-    if g.is_empty() {
-        return Ok(0.0);
-    }
-    let cap = dense::schur_cap(g.nrows().max(g.ncols()));
-    let svd = SVD::try_new(g.clone(), false, false, f64::EPSILON, cap).ok_or(
-        LtiError::NoConvergence {
-            algorithm: "SVD of the frequency response",
-            iterations: cap,
-        },
-    )?;
-    Ok(svd.singular_values.iter().copied().fold(0.0_f64, f64::max))
 }

@@ -103,27 +103,37 @@ fn h2_first_order() -> Result<(), LtiError> {
     Ok(())
 }
 
+/// Infinite norms: `h2_norm` / `hinf_norm` return ∞ (as python-control), the `*_stable`
+/// variants the explicit error; a discrete pole at z = 1 is on the boundary (H∞ peak at 0).
 #[test]
-fn h2_errors() -> Result<(), LtiError> {
+fn infinite_norms_and_their_explicit_errors() -> Result<(), LtiError> {
     let feedthrough = StateSpace::new(s(-1.0), s(1.0), s(1.0), s(1.0), Domain::Continuous)?;
+    assert_eq!(norms::h2_norm(&feedthrough)?, f64::INFINITY);
     assert!(matches!(
-        norms::h2_norm(&feedthrough),
+        norms::h2_norm_stable(&feedthrough),
         Err(LtiError::NoSolution { .. })
     ));
     let unstable = StateSpace::continuous(s(0.5), s(1.0), s(1.0))?;
+    assert_eq!(norms::h2_norm(&unstable)?, f64::INFINITY);
     assert!(matches!(
-        norms::h2_norm(&unstable),
+        norms::h2_norm_stable(&unstable),
         Err(LtiError::NoSolution { .. })
     ));
-    let unstable = StateSpace::new(
+    // 1/(s − 0.5): L∞ norm |G(0)| = 2, H∞ norm ∞.
+    assert_eq!(norms::hinf_norm(&unstable)?.value, f64::INFINITY);
+    assert!((norms::linf_norm(&unstable)?.value - 2.0).abs() < 1e-12);
+    let integrator = StateSpace::new(
         s(1.0),
         s(1.0),
         s(1.0),
         s(0.0),
         Domain::Discrete { ts_s: 0.1 },
     )?;
+    let h = norms::hinf_norm(&integrator)?;
+    assert!(h.value.is_infinite() && h.peak_frequency_rad_s == 0.0);
+    assert!(norms::linf_norm(&integrator)?.value.is_infinite());
     assert!(matches!(
-        norms::hinf_norm(&unstable),
+        norms::hinf_norm_stable(&integrator),
         Err(LtiError::NoSolution { .. })
     ));
     Ok(())
