@@ -198,9 +198,19 @@ fn ill_posed_errors_name_the_condition() {
     p.d21 = DMatrix::zeros(1, 2);
     assert!(reason(hinf_central(&p, 10.0).err()).contains("D21"));
     assert!(reason(h2syn(&p).err()).contains("D21"));
+    // D11 ≠ 0: no H2 norm; H∞ through the general formulas, refused only below the D11
+    // bound σ̄[D1111 D1112] = 2 (D11 = [2 0; 0 0] in the plant's own [0; I] / [0 I] form).
     let mut p = scalar_of(1.0);
-    p.d11[(0, 0)] = 0.1;
-    assert!(reason(hinf_central(&p, 10.0).err()).contains("D11"));
+    p.d11[(0, 0)] = 2.0;
+    assert!(reason(h2syn(&p).err()).contains("D11"));
+    assert!(reason(hinf_central(&p, 1.5).err()).contains("D1111"));
+    let n = hinf_central(&p, 10.0)
+        .and_then(|k| closed_loop(&p, &k.controller))
+        .and_then(|cl| norms::hinf_norm(&cl));
+    assert!(
+        matches!(n, Ok(h) if h.value < 10.0 && h.value >= 2.0),
+        "{n:?}"
+    );
     let mut p = scalar_of(1.0);
     p.d22[(0, 0)] = 0.1;
     assert!(reason(hinf_central(&p, 10.0).err()).contains("D22"));

@@ -6,6 +6,7 @@ use super::common::{
     spectral_radius_product,
 };
 use super::gamma::{GammaIteration, GammaOptions, bisect, check_gamma, gamma_floor};
+use super::hinf_d11;
 use super::plant::GeneralizedPlant;
 use crate::{Domain, LtiError, Result, StateSpace, care, dense, norms};
 use nalgebra::DMatrix;
@@ -87,7 +88,11 @@ fn x_riccati(pn: &GeneralizedPlant, gamma: f64) -> Result<(DMatrix<f64>, DMatrix
 /// Doyle, Glover, Khargonekar & Francis, IEEE TAC 34 (1989); Zhou, Doyle & Glover, *Robust and
 /// Optimal Control*, 1996, ch. 16 (simple case) and ch. 17 (general D12, D21 with D11 = 0)).
 ///
-/// * Plant: D11 = 0 and D22 = 0 (checked), D12 full column rank, D21 full row rank (checked).
+/// * Plant: D22 = 0 (checked), D12 full column rank, D21 full row rank (checked). D11 ≠ 0
+///   (weighted mixed sensitivity) takes the general formulas of ZDG §17.3 on the plant rotated
+///   to D12 = [0; I], D21 = [0 I] (loop shifting, as SLICOT SB10AD; module `hinf_d11`), with
+///   the extra condition γ > max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]); the D11 = 0 formulas
+///   below are the special case used otherwise.
 ///   The problem is first normalized by `u = R1^{-1/2}ũ`, `ỹ = R2^{-1/2}y` (R1 = D12ᵀD12,
 ///   R2 = D21D21ᵀ); the returned controller is in the original units, `K = R1^{-1/2}K̃R2^{-1/2}`.
 /// * Equations (normalized): with `Ax = A − B2D12ᵀC1`, `Ay = A − B1D21ᵀC2`,
@@ -100,7 +105,8 @@ fn x_riccati(pn: &GeneralizedPlant, gamma: f64) -> Result<(DMatrix<f64>, DMatrix
 /// * Algorithm: X and Y by [`care::care_indefinite`] (Hamiltonian sign function).
 ///
 /// # Errors
-/// [`LtiError::NoSolution`] naming what failed: "D11 ≠ 0", "D22 ≠ 0", "D12 does not have full
+/// [`LtiError::NoSolution`] naming what failed: "γ ≤ max(σ̄[D1111 D1112], …)", "D22 ≠ 0",
+/// "D12 does not have full
 /// column rank", "D21 does not have full row rank", "X∞ Riccati equation at γ: …" (no
 /// stabilizing solution), "X∞ is not positive semidefinite", the same for Y∞,
 /// "ρ(X∞Y∞) ≥ γ²", or an unstable closed loop; shape errors.
@@ -123,6 +129,10 @@ fn x_riccati(pn: &GeneralizedPlant, gamma: f64) -> Result<(DMatrix<f64>, DMatrix
 /// ```
 pub fn hinf_central(p: &GeneralizedPlant, gamma: f64) -> Result<HinfSynthesis> {
     check_gamma(gamma)?;
+    p.dims()?;
+    if p.d11.iter().any(|v| *v != 0.0) {
+        return central_d11(p, gamma);
+    }
     let (pn, r1_isqrt, r2_isqrt) = normalize(p, true)?;
     let d = pn.dims()?;
     let g2 = gamma.powi(-2);
@@ -220,6 +230,11 @@ pub fn hinf_state_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<HinfState
 /// numerics disagree), until `γ_hi − γ_lo ≤ rel_tol·γ_hi`. The controller is built at
 /// `margin · γ_hi`. (Doyle et al. 1989, §V; the same scheme as MATLAB `hinfsyn`.)
 ///
+/// With D11 ≠ 0 the bracket is `[max(gamma_lower, D11 bound), γ_up]`, `γ_up` the closed-loop
+/// H∞ norm × 1.001 of the H2 controller of the plant with D11 set to 0 (it stabilizes the
+/// true plant, so that norm is achieved); python-control's `TestMixsyn.testSiso` gives
+/// γ_opt = 1.36623 here, SLICOT SB10AD 1.36593.
+///
 /// The search has a floor, [`super::GAMMA_FLOOR_REL`] × the plant's γ scale
 /// `max(‖B̃1‖/‖B̃2‖, ‖C̃1‖/‖C̃2‖)` of the normalized plant (where the γ⁻² terms of the Riccati
 /// equations balance the γ-free ones): the bracket never starts below it (an H2 design whose
@@ -250,6 +265,24 @@ pub fn hinfsyn(
     p: &GeneralizedPlant,
     options: &GammaOptions,
 ) -> Result<GammaIteration<HinfSynthesis>> {
+    p.dims()?;
+    if p.d11.iter().any(|v| *v != 0.0) {
+        let (lower, upper) = d11_bracket(p, options)?;
+        let opts = GammaOptions {
+            gamma_lower: lower,
+            ..*options
+        };
+        let floor = gamma_floor(&[lower]);
+        let br = bisect(&opts, upper, floor, |g| hinf_central(p, g).map(|_| ()))?;
+        let design = hinf_central(p, options.margin * br.hi)?;
+        return Ok(GammaIteration {
+            gamma_opt: br.hi,
+            gamma_lower: br.lo,
+            gamma_floor: floor,
+            iterations: br.tests,
+            design,
+        });
+    }
     let (pn, _, _) = normalize(p, true)?;
     let upper = match options.gamma_upper {
         Some(g) => g,
@@ -317,4 +350,73 @@ pub fn hinf_state_feedback_opt(
 fn ratio(num: &DMatrix<f64>, den: &DMatrix<f64>) -> f64 {
     let (a, b) = (num.norm(), den.norm());
     if a == 0.0 { 0.0 } else { a / b }
+}
+
+/// [`hinf_central`] for D11 ≠ 0 (the general formulas, [`super::hinf_d11`]).
+fn central_d11(p: &GeneralizedPlant, gamma: f64) -> Result<HinfSynthesis> {
+    let norm = hinf_d11::normalize(p)?;
+    let pn = &norm.p;
+    let bound = hinf_d11::d11_bound(pn);
+    if gamma <= bound {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "γ = {gamma:.6e} ≤ max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]) = {bound:.6e}: no \
+                 controller reaches it with this D11"
+            ),
+        });
+    }
+    let ric = hinf_d11::riccatis(pn, gamma)?;
+    let rho = spectral_radius_product(&ric.x, &ric.y)?;
+    if rho.is_nan() || rho >= gamma * gamma {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "coupling condition failed: ρ(X∞Y∞) = {rho:.6e} ≥ γ² = {:.6e}",
+                gamma * gamma
+            ),
+        });
+    }
+    let [ak, bk, ck, dk] = hinf_d11::central(pn, &ric, gamma)?;
+    let controller = StateSpace::new(
+        ak,
+        bk * &norm.r2_isqrt,
+        &norm.r1_isqrt * ck,
+        &norm.r1_isqrt * dk * &norm.r2_isqrt,
+        Domain::Continuous,
+    )?;
+    let cl = super::closed_loop(p, &controller)?;
+    require_hurwitz(
+        HINFSYN,
+        "the closed loop with the central controller",
+        cl.a(),
+    )?;
+    let (nw, nu, n) = (pn.b1.ncols(), pn.b2.ncols(), pn.a.nrows());
+    let f = &norm.r1_isqrt * ric.f.view((nw, 0), (nu, n));
+    Ok(HinfSynthesis {
+        controller,
+        gamma,
+        x: ric.x,
+        y: ric.y,
+        f,
+        spectral_radius_xy: rho,
+    })
+}
+
+/// The γ bracket of [`hinfsyn`] for D11 ≠ 0: the D11 bound (infeasible) below, and above the
+/// closed-loop H∞ norm (× 1.001) of the H2 controller of the plant with D11 set to 0 (it
+/// stabilizes the true plant too, so that norm is achieved).
+fn d11_bracket(p: &GeneralizedPlant, options: &GammaOptions) -> Result<(f64, f64)> {
+    let norm = hinf_d11::normalize(p)?;
+    let lower = options.gamma_lower.max(hinf_d11::d11_bound(&norm.p));
+    let upper = match options.gamma_upper {
+        Some(g) => g,
+        None => {
+            let mut p0 = p.clone();
+            p0.d11.fill(0.0);
+            let h2 = super::h2syn(&p0)?;
+            1.001 * norms::hinf_norm(&super::closed_loop(p, &h2.controller)?)?.value
+        }
+    };
+    Ok((lower, upper))
 }

@@ -12,6 +12,7 @@ mod common;
 mod gamma;
 mod h2;
 mod hinf;
+mod hinf_d11;
 mod mixed;
 mod plant;
 
