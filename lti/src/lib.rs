@@ -13,6 +13,7 @@ mod dd;
 mod dense;
 pub mod eig;
 pub mod error;
+pub mod lqr;
 pub mod lyap;
 pub mod norms;
 pub mod sim;

@@ -29,6 +29,35 @@ fn tolerance(case: &Case) -> f64 {
     }
 }
 
+/// The term-wise relative residual of X, recomputed here in plain double precision:
+/// `‖res‖ / (‖AᵀX‖ + ‖XA‖ + ‖(XB + S)K‖ + ‖Q‖)` (CARE) or `‖res‖ / (‖AᵀXA‖ + ‖X‖ +
+/// ‖(AᵀXB + S)K‖ + ‖Q‖)` (DARE); `None` for descriptor cases.
+fn residual_by_terms(case: &Case, x: &DMatrix<f64>) -> Result<Option<f64>, String> {
+    if case.mats.contains_key("E") {
+        return Ok(None);
+    }
+    let (a, b, q, r) = (case.m("A")?, case.m("B")?, case.m("Q")?, case.m("R")?);
+    let zero = DMatrix::zeros(b.nrows(), b.ncols());
+    let s = case.mats.get("S").unwrap_or(&zero);
+    let solve = |m: DMatrix<f64>, rhs: DMatrix<f64>| {
+        m.lu().solve(&rhs).ok_or(format!("{}: singular", case.name))
+    };
+    let (res, terms) = if case.kind == "care" {
+        let cross = x * b + s;
+        let quad = &cross * solve(r.clone(), cross.transpose())?;
+        let xa = x * a;
+        let res = &xa + xa.transpose() - &quad + q;
+        (res, 2.0 * xa.norm() + quad.norm() + q.norm())
+    } else {
+        let cross = a.transpose() * x * b + s;
+        let quad = &cross * solve(r + b.transpose() * x * b, cross.transpose())?;
+        let axa = a.transpose() * x * a;
+        let res = &axa - x - &quad + q;
+        (res, axa.norm() + x.norm() + quad.norm() + q.norm())
+    };
+    Ok(Some(res.norm() / terms))
+}
+
 /// lti's solution of a case, or its error.
 fn solve(case: &Case) -> Result<Result<DMatrix<f64>, LtiError>, String> {
     let (a, b, q, r) = (case.m("A")?, case.m("B")?, case.m("Q")?, case.m("R")?);
@@ -48,6 +77,7 @@ fn run(kind: &str, name_prefix: &str) -> Result<Vec<String>, String> {
     let cases = peer::load()?;
     let mut failures = Vec::new();
     let mut count = 0;
+    let mut worst_residual = 0.0_f64;
     for case in cases
         .iter()
         .filter(|c| c.kind == kind && c.name.starts_with(name_prefix))
@@ -81,6 +111,15 @@ fn run(kind: &str, name_prefix: &str) -> Result<Vec<String>, String> {
                 if !within {
                     failures.push(format!("{}: relative error {err:e} > {tol:e}", case.name));
                 }
+                // The solvers' own self-check limit, 1e-9·n, on the residual recomputed here.
+                let limit = 1e-9 * x.nrows() as f64;
+                if let Some(res) = residual_by_terms(case, &x)? {
+                    worst_residual = worst_residual.max(res);
+                    let small = res <= limit; // false for NaN
+                    if !small {
+                        failures.push(format!("{}: residual by terms {res:e}", case.name));
+                    }
+                }
             }
             Err(e) => {
                 println!("{:<28} lti refused: {e}", case.name);
@@ -88,7 +127,10 @@ fn run(kind: &str, name_prefix: &str) -> Result<Vec<String>, String> {
             }
         }
     }
-    println!("{count} {kind} cases with prefix {name_prefix:?}");
+    println!(
+        "{count} {kind} cases with prefix {name_prefix:?}; worst residual by terms \
+         {worst_residual:e}"
+    );
     if count == 0 {
         failures.push(format!("no {kind} case with prefix {name_prefix:?}"));
     }
