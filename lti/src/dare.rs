@@ -30,9 +30,9 @@ pub struct DareSolution {
     pub closed_loop_eigenvalues: Vec<Complex<f64>>,
     /// Spectral radius of A − BK (< 1).
     pub spectral_radius: f64,
-    /// Relative residual `‖res‖_F / ((‖A‖_F² + 1)‖X‖_F + ‖AᵀXB + S‖_F‖K‖_F + ‖Q‖_F)`
-    /// (normwise, as for backward-stable Riccati solvers; Higham, "Accuracy and Stability of
-    /// Numerical Algorithms", §16; SLICOT SB02RD).
+    /// Term-wise relative residual `‖res‖_F / (‖AᵀXA‖_F + ‖X‖_F + ‖(AᵀXB + S)K‖_F + ‖Q‖_F)`:
+    /// measured against the sizes of the equation's own terms (compare Higham, "Accuracy and
+    /// Stability of Numerical Algorithms", §16).
     pub residual_rel: f64,
     /// Doubling iterations used.
     pub iterations: usize,
@@ -40,9 +40,11 @@ pub struct DareSolution {
 
 /// Solves `AᵀXA − X − (AᵀXB + S)(BᵀXB + R)⁻¹(BᵀXA + Sᵀ) + Q = 0` for the stabilizing X.
 ///
-/// * Shapes: A n×n, B n×m, Q n×n symmetric, R m×m symmetric positive definite, S n×m
-///   (`None` means 0). The usual assumptions: (A, B) stabilizable, `[Q S; Sᵀ R] ⪰ 0`, and no
-///   unobservable mode of (A − BR⁻¹Sᵀ, Q − SR⁻¹Sᵀ) on the unit circle.
+/// * Shapes: A n×n, B n×m, Q n×n symmetric, R m×m symmetric, S n×m (`None` means 0). R
+///   may be singular and `[Q S; Sᵀ R]` indefinite as long as a stabilizing solution exists
+///   with BᵀXB + R positive definite (DAREX #7, #8; python-control's `test_dare_g2`). The
+///   usual assumptions: (A, B) stabilizable, no unobservable mode of (A − BR⁻¹Sᵀ,
+///   Q − SR⁻¹Sᵀ) on the unit circle.
 /// * Returns X and `K = (BᵀXB + R)⁻¹(BᵀXA + Sᵀ)`, so that A − BK is Schur stable.
 /// * Kalman filter (dual form): the steady-state prediction covariance of
 ///   `x⁺ = Ax + w, y = Cx + v` with `E[wwᵀ] = W, E[vvᵀ] = V` is `dare(Aᵀ, Cᵀ, W, V, None).x`,
@@ -51,18 +53,25 @@ pub struct DareSolution {
 ///   structure-preserving doubling algorithm of Chu, Fan & Lin, "A structure-preserving doubling
 ///   algorithm for discrete-time algebraic Riccati equations", Linear Algebra Appl. 396 (2005)
 ///   (A₀ = A, G₀ = BR⁻¹Bᵀ, H₀ = Q; Aₖ₊₁ = Aₖ(I + GₖHₖ)⁻¹Aₖ, Gₖ₊₁ = Gₖ + Aₖ(I + GₖHₖ)⁻¹GₖAₖᵀ,
-///   Hₖ₊₁ = Hₖ + AₖᵀHₖ(I + GₖHₖ)⁻¹Aₖ → X quadratically; A need not be invertible), then up to
-///   two Newton–Hewer steps (Hewer, IEEE TAC 16 (1971)) in correction form: one discrete
-///   Lyapunov equation `(A − BK)ᵀΔ(A − BK) − Δ + res(X) = 0` each, kept only if it lowers the
-///   residual.
+///   Hₖ₊₁ = Hₖ + AₖᵀHₖ(I + GₖHₖ)⁻¹Aₖ → X quadratically; A need not be invertible), then
+///   Newton–Hewer steps (Hewer, IEEE TAC 16 (1971)) on the original data in correction form,
+///   one discrete Lyapunov equation `(A − BK)ᵀΔ(A − BK) − Δ + res(X) = 0` each, while each
+///   correction is at most half the previous one (at most 10).
+/// * When R is not positive definite, or the doubling breaks down (an indefinite
+///   Q − SR⁻¹Sᵀ), the doubling runs on a regularized problem (R + μI, Q − SR⁻¹Sᵀ shifted to
+///   be positive definite; `μ = 1e-6·(‖R‖ + ‖B‖²‖Q‖)`) to give a stabilizing start, and up to
+///   60 Newton–Hewer steps on the original data converge from it; the result passes the same
+///   checks.
 /// * Self-checks: relative residual ≤ 1e-9·n and spectral radius of A − BK below 1; X is
 ///   symmetric by construction (every doubling iterate is symmetrized).
 ///
 /// # Errors
 /// [`LtiError::Shape`], [`LtiError::NonFinite`], [`LtiError::Argument`] (Q or R not symmetric),
-/// [`LtiError::NoSolution`] (R not positive definite; the doubling diverged, i.e. an unstable
-/// mode is not stabilizable or the symplectic pencil has eigenvalues on the unit circle; the
-/// limit does not stabilize), [`LtiError::NoConvergence`], [`LtiError::CheckFailed`].
+/// [`LtiError::NoSolution`] (the doubling diverged and the regularized start did not lead to a
+/// solution either — the error of the first attempt is returned: an unstable mode is not
+/// stabilizable, the symplectic pencil has eigenvalues on the unit circle, R is not positive
+/// definite and no stabilizing solution exists; the limit does not stabilize),
+/// [`LtiError::NoConvergence`], [`LtiError::CheckFailed`].
 ///
 /// ```
 /// use nalgebra::DMatrix;

@@ -6,7 +6,7 @@ use crate::{LtiError, Result};
 
 const HINFSYN: &str = "H∞ synthesis";
 
-/// The floor of the γ search, relative to the plant's γ scale (see [`gamma_floor`]): below it
+/// The floor of the γ search, relative to the plant's γ scale `max(‖B̃1‖/‖B̃2‖, ‖C̃1‖/‖C̃2‖)`: below it
 /// the γ⁻² terms of the X∞ / Y∞ Riccati equations exceed the γ-free ones by more than 1e14,
 /// so the γ-free terms keep fewer than two digits and feasibility is no longer resolved.
 pub const GAMMA_FLOOR_REL: f64 = 1e-7;

@@ -131,7 +131,7 @@ pub fn hinf_central(p: &GeneralizedPlant, gamma: f64) -> Result<HinfSynthesis> {
     check_gamma(gamma)?;
     p.dims()?;
     if p.d11.iter().any(|v| *v != 0.0) {
-        return central_d11(p, gamma);
+        return hinf_d11::central_controller(p, gamma);
     }
     let (pn, r1_isqrt, r2_isqrt) = normalize(p, true)?;
     let d = pn.dims()?;
@@ -267,7 +267,7 @@ pub fn hinfsyn(
 ) -> Result<GammaIteration<HinfSynthesis>> {
     p.dims()?;
     if p.d11.iter().any(|v| *v != 0.0) {
-        let (lower, upper) = d11_bracket(p, options)?;
+        let (lower, upper) = hinf_d11::bracket(p, options)?;
         let opts = GammaOptions {
             gamma_lower: lower,
             ..*options
@@ -350,73 +350,4 @@ pub fn hinf_state_feedback_opt(
 fn ratio(num: &DMatrix<f64>, den: &DMatrix<f64>) -> f64 {
     let (a, b) = (num.norm(), den.norm());
     if a == 0.0 { 0.0 } else { a / b }
-}
-
-/// [`hinf_central`] for D11 ≠ 0 (the general formulas, [`super::hinf_d11`]).
-fn central_d11(p: &GeneralizedPlant, gamma: f64) -> Result<HinfSynthesis> {
-    let norm = hinf_d11::normalize(p)?;
-    let pn = &norm.p;
-    let bound = hinf_d11::d11_bound(pn);
-    if gamma <= bound {
-        return Err(LtiError::NoSolution {
-            equation: HINFSYN,
-            reason: format!(
-                "γ = {gamma:.6e} ≤ max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]) = {bound:.6e}: no \
-                 controller reaches it with this D11"
-            ),
-        });
-    }
-    let ric = hinf_d11::riccatis(pn, gamma)?;
-    let rho = spectral_radius_product(&ric.x, &ric.y)?;
-    if rho.is_nan() || rho >= gamma * gamma {
-        return Err(LtiError::NoSolution {
-            equation: HINFSYN,
-            reason: format!(
-                "coupling condition failed: ρ(X∞Y∞) = {rho:.6e} ≥ γ² = {:.6e}",
-                gamma * gamma
-            ),
-        });
-    }
-    let [ak, bk, ck, dk] = hinf_d11::central(pn, &ric, gamma)?;
-    let controller = StateSpace::new(
-        ak,
-        bk * &norm.r2_isqrt,
-        &norm.r1_isqrt * ck,
-        &norm.r1_isqrt * dk * &norm.r2_isqrt,
-        Domain::Continuous,
-    )?;
-    let cl = super::closed_loop(p, &controller)?;
-    require_hurwitz(
-        HINFSYN,
-        "the closed loop with the central controller",
-        cl.a(),
-    )?;
-    let (nw, nu, n) = (pn.b1.ncols(), pn.b2.ncols(), pn.a.nrows());
-    let f = &norm.r1_isqrt * ric.f.view((nw, 0), (nu, n));
-    Ok(HinfSynthesis {
-        controller,
-        gamma,
-        x: ric.x,
-        y: ric.y,
-        f,
-        spectral_radius_xy: rho,
-    })
-}
-
-/// The γ bracket of [`hinfsyn`] for D11 ≠ 0: the D11 bound (infeasible) below, and above the
-/// closed-loop H∞ norm (× 1.001) of the H2 controller of the plant with D11 set to 0 (it
-/// stabilizes the true plant too, so that norm is achieved).
-fn d11_bracket(p: &GeneralizedPlant, options: &GammaOptions) -> Result<(f64, f64)> {
-    let norm = hinf_d11::normalize(p)?;
-    let lower = options.gamma_lower.max(hinf_d11::d11_bound(&norm.p));
-    let upper = match options.gamma_upper {
-        Some(g) => g,
-        None => {
-            let mut p0 = p.clone();
-            p0.d11.fill(0.0);
-            let h2 = super::h2syn(&p0)?;
-            1.001 * norms::hinf_norm(&super::closed_loop(p, &h2.controller)?)?.value
-        }
-    };
-    Ok((lower, upper))
 }

@@ -4,9 +4,14 @@
 //! and rotating z, w (the rotations leave ‖T_zw‖∞ unchanged; the same reduction as SLICOT
 //! SB10PD before SB10QD/SB10RD).
 
-use super::common::{d12_scaling, d21_scaling, is_psd, require_zero, riccati_error};
+use super::common::{
+    d12_scaling, d21_scaling, is_psd, require_hurwitz, require_zero, riccati_error,
+    spectral_radius_product,
+};
+use super::gamma::GammaOptions;
+use super::hinf::HinfSynthesis;
 use super::plant::GeneralizedPlant;
-use crate::{LtiError, Result, care, dense};
+use crate::{Domain, LtiError, Result, StateSpace, care, dense, norms};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 const HINFSYN: &str = "H∞ synthesis";
@@ -289,4 +294,74 @@ fn vcat(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
             b[(i - a.nrows(), j)]
         }
     })
+}
+
+/// `hinf_central` for D11 ≠ 0: the general formulas above, the coupling condition and the
+/// controller mapped back to the plant's units.
+pub(super) fn central_controller(p: &GeneralizedPlant, gamma: f64) -> Result<HinfSynthesis> {
+    let norm = normalize(p)?;
+    let pn = &norm.p;
+    let bound = d11_bound(pn);
+    if gamma <= bound {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "γ = {gamma:.6e} ≤ max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]) = {bound:.6e}: no \
+                 controller reaches it with this D11"
+            ),
+        });
+    }
+    let ric = riccatis(pn, gamma)?;
+    let rho = spectral_radius_product(&ric.x, &ric.y)?;
+    if rho.is_nan() || rho >= gamma * gamma {
+        return Err(LtiError::NoSolution {
+            equation: HINFSYN,
+            reason: format!(
+                "coupling condition failed: ρ(X∞Y∞) = {rho:.6e} ≥ γ² = {:.6e}",
+                gamma * gamma
+            ),
+        });
+    }
+    let [ak, bk, ck, dk] = central(pn, &ric, gamma)?;
+    let controller = StateSpace::new(
+        ak,
+        bk * &norm.r2_isqrt,
+        &norm.r1_isqrt * ck,
+        &norm.r1_isqrt * dk * &norm.r2_isqrt,
+        Domain::Continuous,
+    )?;
+    let cl = super::closed_loop(p, &controller)?;
+    require_hurwitz(
+        HINFSYN,
+        "the closed loop with the central controller",
+        cl.a(),
+    )?;
+    let (nw, nu, n) = (pn.b1.ncols(), pn.b2.ncols(), pn.a.nrows());
+    let f = &norm.r1_isqrt * ric.f.view((nw, 0), (nu, n));
+    Ok(HinfSynthesis {
+        controller,
+        gamma,
+        x: ric.x,
+        y: ric.y,
+        f,
+        spectral_radius_xy: rho,
+    })
+}
+
+/// The γ bracket of `hinfsyn` for D11 ≠ 0: the D11 bound (infeasible) below, and above the
+/// closed-loop H∞ norm (× 1.001) of the H2 controller of the plant with D11 set to 0 (it
+/// stabilizes the true plant too, so that norm is achieved).
+pub(super) fn bracket(p: &GeneralizedPlant, options: &GammaOptions) -> Result<(f64, f64)> {
+    let norm = normalize(p)?;
+    let lower = options.gamma_lower.max(d11_bound(&norm.p));
+    let upper = match options.gamma_upper {
+        Some(g) => g,
+        None => {
+            let mut p0 = p.clone();
+            p0.d11.fill(0.0);
+            let h2 = super::h2syn(&p0)?;
+            1.001 * norms::hinf_norm(&super::closed_loop(p, &h2.controller)?)?.value
+        }
+    };
+    Ok((lower, upper))
 }
