@@ -9,13 +9,16 @@ pub mod c2d;
 pub mod care;
 pub mod check;
 pub mod dare;
+mod dd;
 mod dense;
 pub mod eig;
 pub mod error;
+pub mod lqr;
 pub mod lyap;
 pub mod norms;
 pub mod sim;
 pub mod ss;
+pub mod sylvester;
 pub mod synth;
 
 pub use error::LtiError;

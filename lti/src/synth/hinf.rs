@@ -5,6 +5,8 @@ use super::common::{
     d12_scaling, d21_scaling, is_psd, require_hurwitz, require_zero, riccati_error,
     spectral_radius_product,
 };
+use super::gamma::{GammaIteration, GammaOptions, bisect, check_gamma, gamma_floor};
+use super::hinf_d11;
 use super::plant::GeneralizedPlant;
 use crate::{Domain, LtiError, Result, StateSpace, care, dense, norms};
 use nalgebra::DMatrix;
@@ -37,47 +39,6 @@ pub struct HinfStateFeedback {
     pub x: DMatrix<f64>,
     /// The γ it was built for.
     pub gamma: f64,
-}
-
-/// Settings of the γ-iteration.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GammaOptions {
-    /// Stop when `γ_hi − γ_lo ≤ rel_tol · γ_hi` (default 1e-3).
-    pub rel_tol: f64,
-    /// The controller returned is built at `margin · γ_hi` (default 1.01: 1 % above the
-    /// optimum keeps `I − γ⁻²Y∞X∞` and the controller's fast poles well conditioned).
-    pub margin: f64,
-    /// A known infeasible γ (default 0: none).
-    pub gamma_lower: f64,
-    /// A known feasible γ (default: 1.001 × the H∞ norm of the H2-optimal closed loop).
-    pub gamma_upper: Option<f64>,
-    /// Iteration cap of the bisection (default 100).
-    pub max_iterations: usize,
-}
-
-impl Default for GammaOptions {
-    fn default() -> Self {
-        Self {
-            rel_tol: 1e-3,
-            margin: 1.01,
-            gamma_lower: 0.0,
-            gamma_upper: None,
-            max_iterations: 100,
-        }
-    }
-}
-
-/// Result of a γ-iteration: the bracket of γ_opt and the design built above it.
-#[derive(Debug, Clone)]
-pub struct GammaIteration<T> {
-    /// Smallest γ found feasible (γ_opt ≤ this, within `rel_tol`).
-    pub gamma_opt: f64,
-    /// Largest γ found infeasible (or the given lower bound).
-    pub gamma_lower: f64,
-    /// Feasibility tests made (including the bracket's).
-    pub iterations: usize,
-    /// The design at `margin · gamma_opt`.
-    pub design: T,
 }
 
 /// The normalized problem: `ũ = R1^{1/2}u`, `ỹ = R2^{-1/2}y` so that D̃12ᵀD̃12 = I and
@@ -127,7 +88,11 @@ fn x_riccati(pn: &GeneralizedPlant, gamma: f64) -> Result<(DMatrix<f64>, DMatrix
 /// Doyle, Glover, Khargonekar & Francis, IEEE TAC 34 (1989); Zhou, Doyle & Glover, *Robust and
 /// Optimal Control*, 1996, ch. 16 (simple case) and ch. 17 (general D12, D21 with D11 = 0)).
 ///
-/// * Plant: D11 = 0 and D22 = 0 (checked), D12 full column rank, D21 full row rank (checked).
+/// * Plant: D22 = 0 (checked), D12 full column rank, D21 full row rank (checked). D11 ≠ 0
+///   (weighted mixed sensitivity) takes the general formulas of ZDG §17.3 on the plant rotated
+///   to D12 = [0; I], D21 = [0 I] (loop shifting, as SLICOT SB10AD; module `hinf_d11`), with
+///   the extra condition γ > max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]); the D11 = 0 formulas
+///   below are the special case used otherwise.
 ///   The problem is first normalized by `u = R1^{-1/2}ũ`, `ỹ = R2^{-1/2}y` (R1 = D12ᵀD12,
 ///   R2 = D21D21ᵀ); the returned controller is in the original units, `K = R1^{-1/2}K̃R2^{-1/2}`.
 /// * Equations (normalized): with `Ax = A − B2D12ᵀC1`, `Ay = A − B1D21ᵀC2`,
@@ -140,7 +105,8 @@ fn x_riccati(pn: &GeneralizedPlant, gamma: f64) -> Result<(DMatrix<f64>, DMatrix
 /// * Algorithm: X and Y by [`care::care_indefinite`] (Hamiltonian sign function).
 ///
 /// # Errors
-/// [`LtiError::NoSolution`] naming what failed: "D11 ≠ 0", "D22 ≠ 0", "D12 does not have full
+/// [`LtiError::NoSolution`] naming what failed: "γ ≤ max(σ̄[D1111 D1112], …)", "D22 ≠ 0",
+/// "D12 does not have full
 /// column rank", "D21 does not have full row rank", "X∞ Riccati equation at γ: …" (no
 /// stabilizing solution), "X∞ is not positive semidefinite", the same for Y∞,
 /// "ρ(X∞Y∞) ≥ γ²", or an unstable closed loop; shape errors.
@@ -163,6 +129,10 @@ fn x_riccati(pn: &GeneralizedPlant, gamma: f64) -> Result<(DMatrix<f64>, DMatrix
 /// ```
 pub fn hinf_central(p: &GeneralizedPlant, gamma: f64) -> Result<HinfSynthesis> {
     check_gamma(gamma)?;
+    p.dims()?;
+    if p.d11.iter().any(|v| *v != 0.0) {
+        return hinf_d11::central_controller(p, gamma);
+    }
     let (pn, r1_isqrt, r2_isqrt) = normalize(p, true)?;
     let d = pn.dims()?;
     let g2 = gamma.powi(-2);
@@ -260,6 +230,18 @@ pub fn hinf_state_feedback(p: &GeneralizedPlant, gamma: f64) -> Result<HinfState
 /// numerics disagree), until `γ_hi − γ_lo ≤ rel_tol·γ_hi`. The controller is built at
 /// `margin · γ_hi`. (Doyle et al. 1989, §V; the same scheme as MATLAB `hinfsyn`.)
 ///
+/// With D11 ≠ 0 the bracket is `[max(gamma_lower, D11 bound), γ_up]`, `γ_up` the closed-loop
+/// H∞ norm × 1.001 of the H2 controller of the plant with D11 set to 0 (it stabilizes the
+/// true plant, so that norm is achieved); python-control's `TestMixsyn.testSiso` gives
+/// γ_opt = 1.36623 here, SLICOT SB10AD 1.36593.
+///
+/// The search has a floor, [`super::GAMMA_FLOOR_REL`] × the plant's γ scale
+/// `max(‖B̃1‖/‖B̃2‖, ‖C̃1‖/‖C̃2‖)` of the normalized plant (where the γ⁻² terms of the Riccati
+/// equations balance the γ-free ones): the bracket never starts below it (an H2 design whose
+/// closed-loop norm is 0 to rounding gives no usable upper bound), and a problem feasible at
+/// the floor ends there with `gamma_opt = gamma_floor`, `gamma_lower = 0` (γ_opt = 0, as for
+/// python-control's `TestHinf` plant, where SLICOT SB10AD reports 8.5e-9 and the same K).
+///
 /// # Errors
 /// The rank / zero conditions of [`hinf_central`] (checked first, so an ill-posed problem is
 /// named, not bisected), the H2 design's errors when no upper bound is given, and
@@ -283,7 +265,25 @@ pub fn hinfsyn(
     p: &GeneralizedPlant,
     options: &GammaOptions,
 ) -> Result<GammaIteration<HinfSynthesis>> {
-    normalize(p, true)?;
+    p.dims()?;
+    if p.d11.iter().any(|v| *v != 0.0) {
+        let (lower, upper) = hinf_d11::bracket(p, options)?;
+        let opts = GammaOptions {
+            gamma_lower: lower,
+            ..*options
+        };
+        let floor = gamma_floor(&[lower]);
+        let br = bisect(&opts, upper, floor, |g| hinf_central(p, g).map(|_| ()))?;
+        let design = hinf_central(p, options.margin * br.hi)?;
+        return Ok(GammaIteration {
+            gamma_opt: br.hi,
+            gamma_lower: br.lo,
+            gamma_floor: floor,
+            iterations: br.tests,
+            design,
+        });
+    }
+    let (pn, _, _) = normalize(p, true)?;
     let upper = match options.gamma_upper {
         Some(g) => g,
         None => {
@@ -291,12 +291,14 @@ pub fn hinfsyn(
             1.001 * norms::hinf_norm(&super::closed_loop(p, &h2.controller)?)?.value
         }
     };
-    let (lo, hi, iterations) = bisect(options, upper, |g| hinf_central(p, g).map(|_| ()))?;
-    let design = hinf_central(p, options.margin * hi)?;
+    let floor = gamma_floor(&[ratio(&pn.b1, &pn.b2), ratio(&pn.c1, &pn.c2)]);
+    let br = bisect(options, upper, floor, |g| hinf_central(p, g).map(|_| ()))?;
+    let design = hinf_central(p, options.margin * br.hi)?;
     Ok(GammaIteration {
-        gamma_opt: hi,
-        gamma_lower: lo,
-        iterations,
+        gamma_opt: br.hi,
+        gamma_lower: br.lo,
+        gamma_floor: floor,
+        iterations: br.tests,
         design,
     })
 }
@@ -322,7 +324,7 @@ pub fn hinf_state_feedback_opt(
     p: &GeneralizedPlant,
     options: &GammaOptions,
 ) -> Result<GammaIteration<HinfStateFeedback>> {
-    normalize(p, false)?;
+    let (pn, _, _) = normalize(p, false)?;
     let upper = match options.gamma_upper {
         Some(g) => g,
         None => {
@@ -330,83 +332,22 @@ pub fn hinf_state_feedback_opt(
             1.001 * norms::hinf_norm(&super::closed_loop_state_feedback(p, &h2.f)?)?.value
         }
     };
-    let (lo, hi, iterations) = bisect(options, upper, |g| hinf_state_feedback(p, g).map(|_| ()))?;
-    let design = hinf_state_feedback(p, options.margin * hi)?;
+    let floor = gamma_floor(&[ratio(&pn.b1, &pn.b2)]);
+    let br = bisect(options, upper, floor, |g| {
+        hinf_state_feedback(p, g).map(|_| ())
+    })?;
+    let design = hinf_state_feedback(p, options.margin * br.hi)?;
     Ok(GammaIteration {
-        gamma_opt: hi,
-        gamma_lower: lo,
-        iterations,
+        gamma_opt: br.hi,
+        gamma_lower: br.lo,
+        gamma_floor: floor,
+        iterations: br.tests,
         design,
     })
 }
 
-fn check_gamma(gamma: f64) -> Result<()> {
-    if gamma.is_finite() && gamma > 0.0 {
-        Ok(())
-    } else {
-        Err(LtiError::Argument {
-            name: "γ",
-            value: gamma,
-            reason: "must be positive and finite",
-        })
-    }
-}
-
-/// Bisection of a monotone feasibility test; returns `(γ_lo, γ_hi, tests)`.
-fn bisect(
-    options: &GammaOptions,
-    upper: f64,
-    feasible: impl Fn(f64) -> Result<()>,
-) -> Result<(f64, f64, usize)> {
-    if !(options.rel_tol > 0.0 && options.rel_tol < 1.0) {
-        return Err(LtiError::Argument {
-            name: "rel_tol",
-            value: options.rel_tol,
-            reason: "must be in (0, 1)",
-        });
-    }
-    check_gamma(upper)?;
-    let mut tests = 0;
-    let mut hi = upper;
-    let mut last_err = None;
-    let mut found = false;
-    for _ in 0..20 {
-        tests += 1;
-        match feasible(hi) {
-            Ok(()) => {
-                found = true;
-                break;
-            }
-            Err(e) => {
-                last_err = Some(e);
-                hi *= 2.0;
-            }
-        }
-    }
-    if !found {
-        return Err(LtiError::NoSolution {
-            equation: HINFSYN,
-            reason: format!(
-                "no feasible γ found up to {hi:.3e} (last failure: {})",
-                last_err.map(|e| e.to_string()).unwrap_or_default()
-            ),
-        });
-    }
-    let mut lo = options.gamma_lower.max(0.0);
-    while hi - lo > options.rel_tol * hi {
-        if tests >= options.max_iterations {
-            return Err(LtiError::NoConvergence {
-                algorithm: "H∞ γ-iteration (bisection)",
-                iterations: options.max_iterations,
-            });
-        }
-        let mid = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
-        tests += 1;
-        if feasible(mid).is_ok() {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Ok((lo, hi, tests))
+/// `‖num‖_F / ‖den‖_F` (∞ when only the denominator vanishes, 0 when both do).
+fn ratio(num: &DMatrix<f64>, den: &DMatrix<f64>) -> f64 {
+    let (a, b) = (num.norm(), den.norm());
+    if a == 0.0 { 0.0 } else { a / b }
 }
