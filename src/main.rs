@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 mod bench_cmd;
 mod compare_cmd;
+mod layout_cmd;
 mod run_cmd;
 
 use run_cmd::SinkArgs;
@@ -50,6 +51,9 @@ enum Command {
     /// Internal: one node process of a running rig (started by `helirig run`).
     #[command(hide = true)]
     Node(NodeArgs),
+    /// Internal: the wire's sample layouts and protocol numbers as JSON (for other languages).
+    #[command(hide = true)]
+    WireLayout,
 }
 
 /// The scenario and what `run` and `compare` may override in it.
@@ -243,6 +247,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Compare(args) => compare_cmd::compare(&args),
         Command::Bench(args) => bench_cmd::bench(&args),
         Command::Node(args) => node(&args),
+        Command::WireLayout => layout_cmd::print(),
     }
 }
 

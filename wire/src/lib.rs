@@ -8,6 +8,7 @@
 pub mod anticipate;
 pub mod endpoint;
 pub mod error;
+pub mod layout;
 pub mod names;
 pub mod ports;
 pub mod run;

@@ -65,6 +65,13 @@ pub const NODE_SUBSCRIBER_BUFFER: usize = 4;
 /// Buffer the supervisor's recording subscriber uses (it drains once per tick or slower).
 pub const RECORDER_SUBSCRIBER_BUFFER: usize = 256;
 
+/// Notifiers a wake event supports (every node notifies the others' wake events).
+pub const WAKE_MAX_NOTIFIERS: usize = 16;
+/// Listeners a wake event supports (its node, and a restarted one overlapping it).
+pub const WAKE_MAX_LISTENERS: usize = 8;
+/// Nodes that may open a wake event at once.
+pub const WAKE_MAX_NODES: usize = 16;
+
 impl Topic {
     /// The service sizing of this topic.
     pub fn qos(self) -> Qos {
@@ -244,9 +251,9 @@ pub fn open_wake_event(
     let name = service_name(&service)?;
     node.service_builder(&name)
         .event()
-        .max_notifiers(16)
-        .max_listeners(8)
-        .max_nodes(16)
+        .max_notifiers(WAKE_MAX_NOTIFIERS)
+        .max_listeners(WAKE_MAX_LISTENERS)
+        .max_nodes(WAKE_MAX_NODES)
         .open_or_create_with_attributes(&version_verifier(&service, WIRE_VERSION)?)
         .map_err(|e| match e {
             EventOpenOrCreateError::EventOpenError(
