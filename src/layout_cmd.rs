@@ -29,7 +29,7 @@ fn samples() -> Value {
 fn constants() -> Value {
     json!({
         "MAX_STATES": wire::MAX_STATES, "N_INPUTS": wire::N_INPUTS, "N_OUTPUTS": wire::N_OUTPUTS,
-        "KIND_LEN": wire::KIND_LEN, "REASON_LEN": wire::REASON_LEN,
+        "KIND_LEN": wire::KIND_LEN, "REASON_LEN": wire::REASON_LEN, "COMMAND_LEN": wire::COMMAND_LEN,
         "TICK_FLAG_STOP": wire::TICK_FLAG_STOP, "TICK_FLAG_LOCKSTEP": wire::TICK_FLAG_LOCKSTEP,
         "TICK_FLAG_DROP_MEASUREMENT": wire::TICK_FLAG_DROP_MEASUREMENT,
         "TICK_DELAY_SHIFT": wire::TICK_DELAY_SHIFT, "TICK_DELAY_MASK": wire::TICK_DELAY_MASK,

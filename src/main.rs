@@ -99,9 +99,18 @@ impl FlightArgs {
 
 #[derive(clap::Args)]
 struct SwapArgs {
-    /// The controller to swap to: lqi, lqgi, h2, hinf, mixed.
-    #[arg(long, value_name = "KIND")]
-    to: String,
+    /// The controller to swap to: lqi, lqgi, h2, hinf, mixed, or a `[controllers.NAME]` of
+    /// the running scenario.
+    #[arg(
+        long,
+        value_name = "KIND|NAME",
+        required_unless_present = "to_command",
+        conflicts_with = "to_command"
+    )]
+    to: Option<String>,
+    /// Swap to a controller program not declared in the scenario, e.g. "python3 my.py".
+    #[arg(long, value_name = "COMMAND LINE")]
+    to_command: Option<String>,
     /// The run id `helirig run` printed (optional with one rig running).
     #[arg(long, value_name = "ID")]
     run: Option<String>,
@@ -339,7 +348,18 @@ fn node(args: &NodeArgs) -> Result<()> {
 }
 
 fn swap(args: &SwapArgs) -> Result<()> {
-    parse_kind(&args.to)?;
+    let request = match (&args.to, &args.to_command) {
+        (_, Some(line)) => {
+            let r = wire::SwapRequest::with_command(line);
+            if r.command() != Some(line.as_str()) {
+                let max = wire::COMMAND_LEN;
+                return Err(UsageError(format!("--to-command: longer than {max} bytes")).into());
+            }
+            r
+        }
+        (Some(to), None) => wire::SwapRequest::new(to),
+        (None, None) => return Err(UsageError("--to or --to-command is required".into()).into()),
+    };
     let id = match &args.run {
         Some(id) => id.clone(),
         None => {
@@ -366,7 +386,7 @@ fn swap(args: &SwapArgs) -> Result<()> {
     };
     let run: wire::RunConfig = id.parse()?;
     let timeout = std::time::Duration::from_secs_f64(args.timeout);
-    let r = supervisor::rig::remote::request_swap(&run, &args.to, timeout)?;
+    let r = supervisor::rig::remote::request_swap(&run, request, timeout)?;
     let from = wire::decode_fixed_str(&r.from_kind);
     let to = wire::decode_fixed_str(&r.to_kind);
     if r.is_ok() {

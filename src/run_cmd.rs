@@ -7,8 +7,9 @@ use anyhow::Result;
 pub(crate) struct RunArgs {
     #[command(flatten)]
     flight: FlightArgs,
-    /// Override the scenario's controller: lqi, lqgi, h2, hinf, mixed.
-    #[arg(long, value_name = "KIND")]
+    /// Override the scenario's controller: lqi, lqgi, h2, hinf, mixed, or the NAME of a
+    /// `[controllers.NAME]` entry of the scenario.
+    #[arg(long, value_name = "KIND|NAME")]
     controller: Option<String>,
     /// Step as fast as the processes allow, bit-for-bit deterministic for a seed.
     #[arg(long)]
@@ -22,7 +23,7 @@ pub(crate) struct RunArgs {
     /// Do not print the live progress line.
     #[arg(long)]
     quiet: bool,
-    /// Schedule a live swap at S seconds to KIND (repeatable), e.g. 30:hinf.
+    /// Schedule a live swap at S seconds to KIND or NAME (repeatable), e.g. 30:hinf.
     #[arg(long, value_name = "S:KIND")]
     swap_at: Vec<String>,
     /// Inject a fault (repeatable): kill:controller@20, nan:command@12, drop:measurement@5+2,
@@ -75,12 +76,17 @@ impl SinkArgs {
 pub(crate) fn run(args: &RunArgs) -> Result<()> {
     let mut config = args.flight.config()?;
     if let Some(k) = &args.controller {
-        config.controller.kind = parse_kind(k)?;
+        match supervisor::named::resolve(&config.controllers, k) {
+            Ok(supervisor::named::Target::Named(name, _)) => config.controller.named = Some(name),
+            _ => {
+                config.controller.kind = parse_kind(k)?;
+                config.controller.named = None;
+            }
+        }
     }
     for spec in &args.swap_at {
-        config
-            .swaps
-            .push(supervisor::plan::SwapEntry::parse(spec).map_err(UsageError)?);
+        let entry = supervisor::plan::SwapEntry::parse(spec, &config.controllers);
+        config.swaps.push(entry.map_err(UsageError)?);
     }
     for spec in &args.fault {
         config

@@ -6,7 +6,7 @@ use lti::check;
 use nalgebra::{DMatrix, DVector};
 
 /// What a controller's measurement part of `e` is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Measurement {
     /// The plant's true state (full-state designs: LQI, full-information H2/H∞).

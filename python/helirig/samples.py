@@ -10,7 +10,7 @@ checks every size, offset, field type and type name against what the helirig bin
 import ctypes
 
 #: Version of the wire protocol (`wire::WIRE_VERSION`), the `helirig.wire_version` attribute.
-WIRE_VERSION = 2
+WIRE_VERSION = 3
 #: Capacity of the state arrays.
 MAX_STATES = 16
 #: Control inputs: lateral cyclic, longitudinal cyclic, pedal, collective (rad).
@@ -21,6 +21,8 @@ N_OUTPUTS = 3
 KIND_LEN = 16
 #: Capacity of the reason string of a swap response.
 REASON_LEN = 96
+#: Capacity of the command line of a swap request (`helirig swap --to-command`).
+COMMAND_LEN = 256
 
 #: `Tick.flags`: the run is stopping; nodes finish this tick and exit.
 TICK_FLAG_STOP = 1 << 0
@@ -149,12 +151,13 @@ class Control(_Sample):
 
 
 class SwapRequest(_Sample):
-    """`helirig swap` → supervisor: swap to a controller (NUL-padded name)."""
+    """`helirig swap` → supervisor: swap to a controller (NUL-padded name or command line)."""
 
     _fields_ = [
         ("kind", _u8 * KIND_LEN),
         ("at_sim_time_s", _f64),
         ("_reserved", _u64),
+        ("command", _u8 * COMMAND_LEN),
     ]
 
 

@@ -76,6 +76,7 @@ pub fn compare(
         let mut req = RunRequest::unattended(base.config.clone(), base.exe.clone());
         req.config.controller.kind = kind;
         req.config.controller.command = None;
+        req.config.controller.named = None;
         req.config.swaps.clear();
         req.sink = sink(kind);
         let report = launch::run(&req)?;

@@ -102,9 +102,14 @@ pub struct RunReport {
 pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
     let setup = Setup::new(&req.config)?;
     // Fail before launching anything if the controller cannot be designed.
-    if req.config.controller.command.is_none() {
-        setup.design(req.config.controller.kind)?;
+    let c = &req.config.controller;
+    if c.command.is_none() && c.named.is_none() {
+        setup.design(c.kind)?;
     }
+    let start_label = c.named.clone().unwrap_or_else(|| match c.command {
+        Some(_) => "external".to_owned(),
+        None => c.kind.name().to_owned(),
+    });
     for id in crate::registry::lookup().cleaned {
         eprintln!("helirig: removed what the killed supervisor of run {id} left in iceoryx2");
     }
@@ -118,7 +123,7 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         req.config.scenario,
         setup.model.name,
         setup.model_shown,
-        req.config.controller.kind,
+        start_label,
         req.config.ticks(),
         if req.lockstep {
             "lockstep"
@@ -147,16 +152,12 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
             model: setup.model.name.clone(),
             model_source: setup.model.source.clone(),
             scenario: req.config.scenario.clone(),
-            controller: req.config.controller.kind.name().to_owned(),
+            controller: start_label.clone(),
             seed: req.config.seed,
             run_id: run.run_id.as_str().to_owned(),
         },
     )?;
-    viz.event(
-        0.0,
-        0,
-        &format!("start: controller {}", req.config.controller.kind),
-    );
+    viz.event(0.0, 0, &format!("start: controller {start_label}"));
     let mut write_error = None;
     let outcome = rig::fly(&setup, &opts, &mut |o| match o {
         rig::RigOutput::Record(r) => {

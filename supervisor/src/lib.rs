@@ -6,6 +6,7 @@ pub mod bench;
 pub mod compare;
 pub mod inproc;
 pub mod launch;
+pub mod named;
 pub mod noise;
 pub mod plan;
 pub mod progress;

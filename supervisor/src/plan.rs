@@ -3,7 +3,6 @@
 //! (`[restart]`). Scenario entries and command-line flags parse to the same values, so every
 //! swap and fault is reproducible from a file or a command line.
 
-use controller::Kind;
 use serde::{Deserialize, Serialize};
 
 /// A scheduled swap of the active controller.
@@ -12,28 +11,29 @@ use serde::{Deserialize, Serialize};
 pub struct SwapEntry {
     /// Simulated time at which the swap starts (the new controller is launched), s.
     pub at_s: f64,
-    /// The controller kind to swap to.
-    pub to: Kind,
+    /// The controller to swap to: a built-in kind or a `[controllers.NAME]` name (checked
+    /// against the scenario by [`crate::named::resolve`]).
+    pub to: String,
 }
 
 impl SwapEntry {
-    /// Parses `S:KIND` (`30:hinf`).
+    /// Parses `S:KIND` or `S:NAME` (`30:hinf`); `declared` are the scenario's names.
     ///
     /// # Errors
     /// A message naming what is wrong.
-    pub fn parse(spec: &str) -> Result<Self, String> {
-        let (at, kind) = spec
+    pub fn parse(
+        spec: &str,
+        declared: &std::collections::BTreeMap<String, crate::named::NamedController>,
+    ) -> Result<Self, String> {
+        let (at, to) = spec
             .split_once(':')
             .ok_or_else(|| format!("swap {spec:?}: expected S:KIND, e.g. 30:hinf"))?;
         let at_s = seconds(at).map_err(|e| format!("swap {spec:?}: {e}"))?;
-        let to = Kind::parse(kind).ok_or_else(|| {
-            let kinds: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
-            format!(
-                "swap {spec:?}: unknown controller kind {kind:?}; expected one of {}",
-                kinds.join(", ")
-            )
-        })?;
-        Ok(Self { at_s, to })
+        crate::named::resolve(declared, to).map_err(|e| format!("swap {spec:?}: {e}"))?;
+        Ok(Self {
+            at_s,
+            to: to.to_owned(),
+        })
     }
 }
 
@@ -240,9 +240,11 @@ mod tests {
 
     #[test]
     fn parses_swap_flag() {
-        let s = SwapEntry::parse("30:hinf").expect("swap");
-        assert_eq!((s.at_s, s.to), (30.0, Kind::Hinf));
-        assert!(SwapEntry::parse("30").is_err());
-        assert!(SwapEntry::parse("x:lqi").is_err());
+        let none = std::collections::BTreeMap::new();
+        let s = SwapEntry::parse("30:hinf", &none).expect("swap");
+        assert_eq!((s.at_s, s.to.as_str()), (30.0, "hinf"));
+        assert!(SwapEntry::parse("30", &none).is_err());
+        assert!(SwapEntry::parse("x:lqi", &none).is_err());
+        assert!(SwapEntry::parse("3:pylqi", &none).is_err(), "not declared");
     }
 }

@@ -1,10 +1,12 @@
 //! Scenario files: what to fly, with which controller, noise, swaps and faults. TOML read with
 //! serde (`deny_unknown_fields`); every error names the file, line and field.
 
+use crate::named::NamedController;
 use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::reference::Reference;
 use controller::{DesignWeights, Kind};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use toml::Spanned;
 
 /// The shipped scenarios, built into the binary so a name works from anywhere.
@@ -49,7 +51,7 @@ pub struct Scenario {
     /// Design weights (defaults: the paper's).
     #[serde(default)]
     pub weights: DesignWeights,
-    /// Scheduled controller swaps (`[[swap]]`: `at_s` in s, `to` a controller kind).
+    /// Scheduled controller swaps (`[[swap]]`: `at_s` in s, `to` a kind or a declared name).
     #[serde(default)]
     pub swap: Vec<Spanned<SwapEntry>>,
     /// Injected faults (`[[fault]]`: `kind` kill|drop|nan|delay, `target`, `at_s` s,
@@ -59,6 +61,9 @@ pub struct Scenario {
     /// How dead nodes are restarted (`[restart]`: `attempts`, `backoff_ticks` in ticks).
     #[serde(default)]
     pub restart: RestartPolicy,
+    /// Named controller programs (`[controllers.NAME] command = [...]`, `measures`).
+    #[serde(default)]
+    pub controllers: BTreeMap<String, Spanned<NamedController>>,
 }
 
 fn default_model() -> String {
@@ -87,6 +92,9 @@ pub struct ControllerSettings {
     /// controller` for the initial controller (see README "Writing your own controller").
     #[serde(default)]
     pub command: Option<Vec<String>>,
+    /// A `[controllers.NAME]` entry to start with instead of `kind` (`run --controller NAME`).
+    #[serde(default)]
+    pub named: Option<String>,
 }
 
 fn default_kind() -> Kind {
@@ -103,6 +111,7 @@ impl Default for ControllerSettings {
             anti_windup: true,
             bumpless: true,
             command: None,
+            named: None,
         }
     }
 }
@@ -263,6 +272,24 @@ impl Scenario {
                 return Err(invalid("fault", f.span(), m));
             }
         }
+        for (name, c) in &s.controllers {
+            let problem = crate::named::name_problem(name).or_else(|| {
+                c.get_ref()
+                    .command
+                    .is_empty()
+                    .then(|| "command must name a program: [\"path\", \"args\"...]".to_owned())
+            });
+            if let Some(m) = problem {
+                return Err(invalid(&format!("controllers.{name}"), c.span(), m));
+            }
+        }
+        let declared = s.declared_controllers();
+        if let Some(name) = &s.controller.named
+            && !declared.contains_key(name)
+        {
+            let m = format!("{name:?} is not a [controllers.NAME] entry of this scenario");
+            return Err(invalid("controller.named", s.reference.span(), m));
+        }
         for w in &s.swap {
             let at = w.get_ref().at_s;
             if !(at.is_finite() && at >= 0.0) {
@@ -271,6 +298,9 @@ impl Scenario {
                     w.span(),
                     format!("{at} must be a non-negative number of seconds"),
                 ));
+            }
+            if let Err(m) = crate::named::resolve(&declared, &w.get_ref().to) {
+                return Err(invalid("swap.to", w.span(), m));
             }
         }
         if let Some(c) = &s.controller.command
@@ -283,6 +313,14 @@ impl Scenario {
             ));
         }
         Ok(s)
+    }
+
+    /// The declared controllers (`[controllers.NAME]`), without their spans.
+    pub fn declared_controllers(&self) -> BTreeMap<String, NamedController> {
+        self.controllers
+            .iter()
+            .map(|(n, c)| (n.clone(), c.get_ref().clone()))
+            .collect()
     }
 
     /// Duration, s.

@@ -50,6 +50,9 @@ pub struct RunConfig {
     /// Restart policy for dead nodes.
     #[serde(default)]
     pub restart: RestartPolicy,
+    /// Named controller programs (`[controllers.NAME]`).
+    #[serde(default)]
+    pub controllers: std::collections::BTreeMap<String, crate::named::NamedController>,
 }
 
 impl RunConfig {
@@ -69,6 +72,7 @@ impl RunConfig {
             swaps: s.swap.iter().map(|w| w.get_ref().clone()).collect(),
             faults: s.fault.iter().map(|f| f.get_ref().clone()).collect(),
             restart: s.restart,
+            controllers: s.declared_controllers(),
         }
     }
 

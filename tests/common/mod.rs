@@ -1,6 +1,8 @@
 //! Helpers shared by the end-to-end tests: run the real binary in a scratch directory.
 #![allow(dead_code)]
 
+pub mod python;
+
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 

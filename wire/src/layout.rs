@@ -103,7 +103,7 @@ pub fn samples() -> Vec<SampleLayout> {
         ),
         sample::<SwapRequest>(
             "SwapRequest",
-            fields!(SwapRequest: kind, at_sim_time_s, _reserved),
+            fields!(SwapRequest: kind, at_sim_time_s, _reserved, command),
         ),
         sample::<SwapResponse>(
             "SwapResponse",

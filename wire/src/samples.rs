@@ -7,8 +7,9 @@ use iceoryx2::prelude::ZeroCopySend;
 
 /// Version of the wire protocol. Bump it whenever a sample's layout or meaning changes; it is
 /// stored as the `helirig.wire_version` attribute of every service and checked on open.
-pub const WIRE_VERSION: u32 = 2;
+pub const WIRE_VERSION: u32 = 3;
 // Version 2: `Tick::shadow_controller_id` (was reserved), fault flags and delay in `Tick::flags`.
+// Version 3: `SwapRequest::command` (a controller program to swap to).
 
 /// Capacity of the state arrays in samples (the R-50 model has 13 states).
 pub const MAX_STATES: usize = 16;
@@ -40,6 +41,9 @@ pub const KIND_LEN: usize = 16;
 
 /// Capacity of the reason string in swap responses.
 pub const REASON_LEN: usize = 96;
+
+/// Capacity of the command line in swap requests (`helirig swap --to-command`).
+pub const COMMAND_LEN: usize = 256;
 
 fn all_finite(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite())
@@ -442,21 +446,39 @@ pub struct SwapRequest {
     pub at_sim_time_s: f64,
     /// Reserved, zero.
     pub _reserved: u64,
+    /// A controller program's command line, NUL-padded (when `kind` is empty): the words,
+    /// shell-quoted where needed (`python3 "my law.py" --gain 2`).
+    pub command: [u8; COMMAND_LEN],
 }
 
 impl SwapRequest {
-    /// A request to swap to `kind` as soon as possible.
+    /// A request to swap to `kind` (a built-in kind or a controller the scenario declares) as
+    /// soon as possible.
     pub fn new(kind: &str) -> Self {
         Self {
             kind: encode_fixed_str(kind),
             at_sim_time_s: -1.0,
             _reserved: 0,
+            command: [0; COMMAND_LEN],
         }
+    }
+
+    /// A request to swap to the program `command` (a command line; truncated to
+    /// [`COMMAND_LEN`] bytes, so check [`SwapRequest::command`] gives it back).
+    pub fn with_command(command: &str) -> Self {
+        let mut r = Self::new("");
+        r.command = encode_fixed_str(command);
+        r
     }
 
     /// The target kind as text.
     pub fn kind(&self) -> &str {
         decode_fixed_str(&self.kind)
+    }
+
+    /// The command line, if the request names a program.
+    pub fn command(&self) -> Option<&str> {
+        Some(decode_fixed_str(&self.command)).filter(|c| !c.is_empty())
     }
 
     /// True if every floating-point field is finite.
@@ -528,7 +550,7 @@ pub const COMMAND_SIZE: usize = 112;
 /// Size of [`Control`], bytes.
 pub const CONTROL_SIZE: usize = 48;
 /// Size of [`SwapRequest`], bytes.
-pub const SWAP_REQUEST_SIZE: usize = 32;
+pub const SWAP_REQUEST_SIZE: usize = 32 + COMMAND_LEN;
 /// Size of [`SwapResponse`], bytes.
 pub const SWAP_RESPONSE_SIZE: usize = 144;
 

@@ -48,7 +48,7 @@ fn sizes_and_alignment_are_fixed() {
     assert_eq!(size_of::<Estimate>(), 320);
     assert_eq!(size_of::<Command>(), 112);
     assert_eq!(size_of::<Control>(), 48);
-    assert_eq!(size_of::<SwapRequest>(), 32);
+    assert_eq!(size_of::<SwapRequest>(), 288);
     assert_eq!(size_of::<SwapResponse>(), 144);
     assert_eq!(align_of::<Estimate>(), 8);
     assert_eq!((MAX_STATES, N_INPUTS, N_OUTPUTS), (16, 4, 3));

@@ -36,8 +36,22 @@ pub struct NodeExit {
 /// # Errors
 /// The spawn error.
 pub fn spawn(exe: &Path, name: &str, args: &[String]) -> std::io::Result<NodeProcess> {
+    spawn_with_env(exe, name, args, &[])
+}
+
+/// [`spawn`] with `env` added to the inherited environment.
+///
+/// # Errors
+/// The spawn error.
+pub fn spawn_with_env(
+    exe: &Path,
+    name: &str,
+    args: &[String],
+    env: &[(&str, &str)],
+) -> std::io::Result<NodeProcess> {
     let mut child = std::process::Command::new(exe)
         .args(args)
+        .envs(env.iter().copied())
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

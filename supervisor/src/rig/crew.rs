@@ -18,8 +18,11 @@ use wire::{Role, Waiter, WireError};
 pub enum Launch {
     /// `helirig node controller --kind K`.
     Builtin(Kind),
-    /// An external program speaking the wire protocol (`[controller] command`).
+    /// An external program speaking the wire protocol (`[controller] command`, `helirig swap
+    /// --to-command`).
     External(Vec<String>),
+    /// A program the scenario declares as `[controllers.NAME]`: (name, command).
+    Named(String, Vec<String>),
 }
 
 impl Launch {
@@ -28,9 +31,14 @@ impl Launch {
         match self {
             Launch::Builtin(k) => k.name().to_owned(),
             Launch::External(_) => "external".to_owned(),
+            Launch::Named(name, _) => name.clone(),
         }
     }
 }
+
+/// Environment variable set to `1` for an external controller that takes over a running loop
+/// with bumpless transfer on (a swap or a restart): it should start from the applied input.
+pub const BUMPLESS_ENV: &str = "HELIRIG_BUMPLESS";
 
 /// The controller whose id the ticks name as active.
 #[derive(Debug)]
@@ -105,7 +113,7 @@ pub fn spawn_controller(
             }
             children::spawn(&opts.exe, &name, &args)
         }
-        Launch::External(cmd) => {
+        Launch::External(cmd) | Launch::Named(_, cmd) => {
             let (program, rest) = cmd.split_first().ok_or_else(|| RigError::Spawn {
                 name: name.clone(),
                 source: std::io::Error::other("empty controller command"),
@@ -119,7 +127,12 @@ pub fn spawn_controller(
                 "--id".into(),
                 id.to_string(),
             ]);
-            children::spawn(std::path::Path::new(program), &name, &args)
+            let env: &[(&str, &str)] = if bumpless {
+                &[(BUMPLESS_ENV, "1")]
+            } else {
+                &[]
+            };
+            children::spawn_with_env(std::path::Path::new(program), &name, &args, env)
         }
     };
     spawned.map_err(|source| RigError::Spawn { name, source })

@@ -1,5 +1,7 @@
 //! Keys in the supervisor's terminal: `1`–`5` swap to lqi, lqgi, h2, hinf, mixed (the paper's
-//! order, the same numbers as the wire ids), `q` ends the run as Ctrl-C does, `?` prints the keys.
+//! order, the same numbers as the wire ids), `6`–`9` to the scenario's `[controllers.NAME]`
+//! programs (in alphabetical order of the names), `q` ends the run as Ctrl-C does, `?` prints
+//! the keys.
 //!
 //! On a terminal the supervisor reads single key presses: it switches the terminal out of line
 //! mode and echo (signals stay on, so Ctrl-C still works) and puts the saved mode back when the
@@ -8,8 +10,10 @@
 //! script can drive a run: `(sleep 5; echo 4) | helirig run`. `--no-keys` turns it off, like
 //! ffmpeg's `-nostdin`.
 
+use crate::named::NamedController;
 use controller::Kind;
 use rustix::termios::{self, LocalModes, OptionalActions, Termios};
+use std::collections::BTreeMap;
 use std::io::Read;
 use std::sync::mpsc::{self, Receiver};
 
@@ -18,6 +22,8 @@ use std::sync::mpsc::{self, Receiver};
 pub enum KeyAction {
     /// Swap to this design.
     Swap(Kind),
+    /// Swap to the i-th declared controller (keys `6`–`9`: i = 0–3, alphabetical order).
+    Named(usize),
     /// End the run now (complete recording), as Ctrl-C.
     Stop,
     /// Print the keys.
@@ -28,18 +34,27 @@ pub enum KeyAction {
 pub fn action(byte: u8) -> Option<KeyAction> {
     match byte {
         b'1'..=b'5' => Some(KeyAction::Swap(Kind::ALL[usize::from(byte - b'1')])),
+        b'6'..=b'9' => Some(KeyAction::Named(usize::from(byte - b'6'))),
         b'q' | b'Q' => Some(KeyAction::Stop),
         b'?' => Some(KeyAction::Help),
         _ => None,
     }
 }
 
-/// The one-line key help.
-pub fn help() -> String {
+/// The name a `6`–`9` key swaps to (index `i` of [`KeyAction::Named`]), if declared.
+pub fn named(declared: &BTreeMap<String, NamedController>, i: usize) -> Option<&str> {
+    declared.keys().nth(i).map(String::as_str)
+}
+
+/// The one-line key help (with the declared controllers on `6`–`9`).
+pub fn help(declared: &BTreeMap<String, NamedController>) -> String {
+    let names = declared.keys().take(4).map(String::as_str);
     let swaps: Vec<String> = Kind::ALL
         .iter()
+        .map(|k| k.name())
+        .chain(names)
         .enumerate()
-        .map(|(i, k)| format!("{} {}", i + 1, k.name()))
+        .map(|(i, k)| format!("{} {k}", i + 1))
         .collect();
     format!("keys: {}   q stop   ? keys", swaps.join("  "))
 }
@@ -148,9 +163,27 @@ mod tests {
             assert_eq!(u32::from(digit - b'0'), k.id());
         }
         assert_eq!(action(b'q'), Some(KeyAction::Stop));
-        assert_eq!(action(b'6'), None);
+        assert_eq!(action(b'6'), Some(KeyAction::Named(0)));
+        assert_eq!(action(b'9'), Some(KeyAction::Named(3)));
+        assert_eq!(action(b'0'), None);
         assert_eq!(action(b'\n'), None);
-        assert!(help().contains("4 hinf"), "{}", help());
+        let none = BTreeMap::new();
+        assert!(help(&none).contains("4 hinf"), "{}", help(&none));
+        let c = NamedController {
+            command: vec!["python3".into()],
+            measures: controller::runtime::Measurement::TrueState,
+        };
+        let declared: BTreeMap<String, NamedController> = ["zeta", "alpha"]
+            .into_iter()
+            .map(|n| (n.to_owned(), c.clone()))
+            .collect();
+        assert!(
+            help(&declared).contains("5 mixed  6 alpha  7 zeta"),
+            "{}",
+            help(&declared)
+        );
+        assert_eq!(named(&declared, 1), Some("zeta"));
+        assert_eq!(named(&declared, 2), None);
     }
 
     #[test]

@@ -178,14 +178,21 @@ pub fn fly(
     } else {
         REAL_TIME_PLANT_SPIN
     };
-    let first_launch = match &cfg.controller.command {
-        Some(cmd) => Launch::External(cmd.clone()),
-        None => Launch::Builtin(cfg.controller.kind),
+    let named = cfg
+        .controller
+        .named
+        .as_ref()
+        .and_then(|n| Some((n, cfg.controllers.get(n)?)));
+    let first_launch = match (&cfg.controller.command, named) {
+        (_, Some((name, c))) => Launch::Named(name.clone(), c.command.clone()),
+        (Some(cmd), None) => Launch::External(cmd.clone()),
+        (None, None) => Launch::Builtin(cfg.controller.kind),
     };
     let first_source = match &first_launch {
         Launch::Builtin(kind) => setup
             .design(*kind)
             .map_or(Source::TrueState, |d| d.form.measurement),
+        Launch::Named(_, _) => named.map_or(Source::TrueState, |(_, c)| c.measures),
         // An external controller is assumed to use the true state (see README).
         Launch::External(_) => Source::TrueState,
     };
@@ -296,7 +303,7 @@ pub fn fly(
         stop_key: false,
     };
     if opts.progress && f.keys.as_ref().is_some_and(keys::Keys::on_terminal) {
-        eprintln!("{}", keys::help());
+        eprintln!("{}", keys::help(&cfg.controllers));
     }
     let flown = f.fly_ticks(&node, &ticks, out)?;
     let (interrupted, wall_time_s, end_tick) =

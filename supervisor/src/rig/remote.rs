@@ -50,17 +50,19 @@ impl SwapServer {
         })
     }
 
-    /// The next request, if one arrived (kept until [`SwapServer::answer`]).
+    /// The next request, if one arrived (kept until [`SwapServer::answer`]): the kind or
+    /// name asked for, and the command line if it names a program.
     ///
     /// # Errors
     /// [`WireError`].
-    pub fn poll(&mut self) -> Result<Option<String>, WireError> {
+    pub fn poll(&mut self) -> Result<Option<(String, Option<String>)>, WireError> {
         let Some(req) = self.server.receive().map_err(|e| err("receive", e))? else {
             return Ok(None);
         };
         let kind = req.payload().kind().to_owned();
+        let command = req.payload().command().map(str::to_owned);
         self.pending.push(req);
-        Ok(Some(kind))
+        Ok(Some((kind, command)))
     }
 
     /// Answers the oldest open request (a client that has gone away is ignored).
@@ -73,13 +75,14 @@ impl SwapServer {
     }
 }
 
-/// Asks the supervisor of `run` to swap to `kind`; waits up to `timeout` for the outcome.
+/// Asks the supervisor of `run` for `request` (`SwapRequest::new(kind)` or
+/// `SwapRequest::with_command(line)`); waits up to `timeout` for the outcome.
 ///
 /// # Errors
 /// [`WireError`] if the service cannot be reached or does not answer in time.
 pub fn request_swap(
     run: &wire::RunConfig,
-    kind: &str,
+    request: SwapRequest,
     timeout: Duration,
 ) -> Result<SwapResponse, WireError> {
     let node = ports::create_node(run, "swap-client")?;
@@ -92,9 +95,7 @@ pub fn request_swap(
     let started = Instant::now();
     // The request is sent once a server is connected (the supervisor may still be starting).
     let pending = loop {
-        let p = client
-            .send_copy(SwapRequest::new(kind))
-            .map_err(|e| err("send", e))?;
+        let p = client.send_copy(request).map_err(|e| err("send", e))?;
         if p.number_of_server_connections() > 0 {
             break p;
         }

@@ -9,7 +9,7 @@
 //! active and is reported with the reason.
 
 use super::children::NodeProcess;
-use controller::Kind;
+use super::crew::Launch;
 use controller::runtime::Measurement as Source;
 use std::thread::JoinHandle;
 use wire::Command;
@@ -46,8 +46,10 @@ impl Origin {
 /// A swap waiting to start.
 #[derive(Debug, Clone)]
 pub struct SwapOrder {
-    /// Requested kind, as given (checked when the swap starts).
+    /// Requested kind or declared name, as given (checked when the swap starts).
     pub to: String,
+    /// A program's command line instead (`helirig swap --to-command`).
+    pub command: Option<String>,
     /// Source.
     pub origin: Origin,
 }
@@ -55,7 +57,8 @@ pub struct SwapOrder {
 /// How far a swap is.
 #[derive(Debug)]
 pub enum Phase {
-    /// The supervisor checks the design on a thread; the result is what the design measures.
+    /// The supervisor checks the design on a thread; the result is what the design measures
+    /// (for an external program: what it declares, at once).
     Designing(Option<JoinHandle<Result<Source, String>>>),
     /// The process is starting; up once its first command is seen.
     Starting,
@@ -66,8 +69,10 @@ pub enum Phase {
 /// A swap in progress.
 #[derive(Debug)]
 pub struct Swap {
-    /// Target kind.
-    pub to: Kind,
+    /// Target: a kind, a declared name, or `external`.
+    pub to: String,
+    /// How the new controller is started.
+    pub launch: Launch,
     /// Kind (label) active when the swap started.
     pub from: String,
     /// Wire id of the new controller.

@@ -7,8 +7,8 @@ use super::crew::{self, Launch};
 use super::flight::{Flight, Out};
 use super::keys::{KeyAction, Keys};
 use super::swap::{Origin, Phase, Swap, SwapOrder, jump_at};
+use crate::named::{self, Target};
 use crate::summary::SwapSummary;
-use controller::Kind;
 use controller::runtime::Measurement as Source;
 use iceoryx2::prelude::EventId;
 use std::time::Duration;
@@ -22,15 +22,17 @@ impl Flight<'_> {
         for e in &self.setup.config.swaps {
             if (e.at_s / ts).round() as u64 == k {
                 self.queue.push_back(SwapOrder {
-                    to: e.to.name().to_owned(),
+                    to: e.to.clone(),
+                    command: None,
                     origin: Origin::Scheduled,
                 });
             }
         }
         if let Some(server) = self.server.as_mut() {
-            while let Some(kind) = server.poll()? {
+            while let Some((to, command)) = server.poll()? {
                 self.queue.push_back(SwapOrder {
-                    to: kind,
+                    to,
+                    command,
                     origin: Origin::Remote,
                 });
             }
@@ -39,13 +41,29 @@ impl Flight<'_> {
             match key {
                 KeyAction::Swap(kind) => self.queue.push_back(SwapOrder {
                     to: kind.name().to_owned(),
+                    command: None,
                     origin: Origin::Key,
                 }),
+                KeyAction::Named(i) => {
+                    match super::keys::named(&self.setup.config.controllers, i) {
+                        Some(name) => self.queue.push_back(SwapOrder {
+                            to: name.to_owned(),
+                            command: None,
+                            origin: Origin::Key,
+                        }),
+                        None => crate::progress::note(&format!(
+                            "key {}: no [controllers.NAME] entry for it",
+                            i + 6
+                        )),
+                    }
+                }
                 KeyAction::Stop => {
                     self.event(out, k, "q pressed: stopping");
                     self.stop_key = true;
                 }
-                KeyAction::Help => crate::progress::note(&super::keys::help()),
+                KeyAction::Help => {
+                    crate::progress::note(&super::keys::help(&self.setup.config.controllers));
+                }
             }
         }
         if self.swap.is_none()
@@ -58,18 +76,43 @@ impl Flight<'_> {
 
     fn start_swap(&mut self, k: u64, order: SwapOrder, out: Out<'_>) {
         let from = self.crew.active.launch.label();
-        let Some(to) = Kind::parse(&order.to) else {
-            let reason = format!("unknown controller kind {:?}", order.to);
-            self.refuse(k, &from, &order.to, order.origin, &reason, out);
-            return;
+        let target = match &order.command {
+            Some(line) => named::split_command(line).map(Target::Command),
+            None => named::resolve(&self.setup.config.controllers, &order.to),
         };
-        let setup = self.setup.clone();
-        let design = std::thread::spawn(move || {
-            setup
-                .design(to)
-                .map(|d| d.form.measurement)
-                .map_err(|e| e.to_string())
-        });
+        let target = match target {
+            Ok(t) => t,
+            Err(reason) => {
+                let to = order
+                    .command
+                    .as_deref()
+                    .map_or(order.to.as_str(), |_| "external");
+                self.refuse(k, &from, to, order.origin, &reason, out);
+                return;
+            }
+        };
+        let (launch, design) = match target {
+            Target::Builtin(kind) => {
+                let setup = self.setup.clone();
+                let design = std::thread::spawn(move || {
+                    setup
+                        .design(kind)
+                        .map(|d| d.form.measurement)
+                        .map_err(|e| e.to_string())
+                });
+                (Launch::Builtin(kind), design)
+            }
+            // A program has no design to check: it is started at once.
+            Target::Named(name, c) => (
+                Launch::Named(name, c.command),
+                std::thread::spawn(move || Ok(c.measures)),
+            ),
+            Target::Command(words) => (
+                Launch::External(words),
+                std::thread::spawn(|| Ok(Source::TrueState)),
+            ),
+        };
+        let to = launch.label();
         let id = self.crew.new_id();
         self.event(
             out,
@@ -78,6 +121,7 @@ impl Flight<'_> {
         );
         self.swap = Some(Swap {
             to,
+            launch,
             from,
             id,
             origin: order.origin,
@@ -99,7 +143,7 @@ impl Flight<'_> {
                 match h.join() {
                     Ok(Ok(source)) => {
                         sw.source = source;
-                        let launch = Launch::Builtin(sw.to);
+                        let launch = sw.launch.clone();
                         let bumpless = self.setup.config.controller.bumpless;
                         match crew::spawn_controller(
                             &launch,
@@ -205,7 +249,7 @@ impl Flight<'_> {
             &mut self.crew.active,
             crew::ActiveController {
                 id: sw.id,
-                launch: Launch::Builtin(sw.to),
+                launch: sw.launch.clone(),
                 source: sw.source,
                 process: sw.process.take(),
             },
@@ -221,7 +265,7 @@ impl Flight<'_> {
         );
         send(&self.controls, stop)?;
         notify(&self.wakes.controller, Topic::Control)?;
-        let to = sw.to.name().to_owned();
+        let to = sw.to.clone();
         self.event(
             out,
             k,
@@ -272,7 +316,7 @@ impl Flight<'_> {
             self.crew.exits.push(p.reap(super::EXIT_GRACE));
             self.cleanup();
         }
-        let to = sw.to.name().to_owned();
+        let to = sw.to.clone();
         self.refuse(k, &sw.from, &to, sw.origin, reason, out);
     }
 
