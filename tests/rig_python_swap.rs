@@ -2,12 +2,14 @@
 //! Python LQI → H∞ → the Python LQI again lose no tick and stay bumpless, and a Python
 //! controller that raises in `step` is refused with the Python error's last line; in real
 //! time key `6` swaps to the first declared controller and `helirig swap --to-command` to a
-//! program the scenario does not declare. Skipped (one line) without `HELIRIG_PYTHON`.
+//! program the scenario does not declare; a Python controller that raises once it is active is
+//! restarted per the restart policy, with the error's last line as the death's reason.
+//! Skipped (one line) without `HELIRIG_PYTHON`.
 
 mod common;
 
 use common::python::{command_line, fly, python, python_lqi, python_raising, repo, scenario};
-use common::{RunFiles, assert_no_stale_resources, helirig_command, scratch, summary};
+use common::{RunFiles, assert_no_stale_resources, helirig_command, scratch, summary, text};
 use std::io::Write;
 use std::process::Stdio;
 use std::time::Duration;
@@ -142,5 +144,63 @@ fn key_6_and_swap_to_command_start_python_controllers_in_real_time() {
         assert!(jump <= BUMPLESS_JUMP_RAD, "bumpless jump {jump} rad at {w}");
     }
     assert_eq!(s["controller"], "external");
+    assert_no_stale_resources(&files.run_id);
+}
+
+/// The minimal LQI (`examples/python/minimal_lqi.py`'s law) that raises at tick 500 only.
+const FLAKY: &str = "import json, runpy\n\
+    law = runpy.run_path(SCRIPT)['Lqi']\n\
+    class Flaky(law):\n\
+    \x20   def step(self, tick, x):\n\
+    \x20       if tick.k == 500:\n\
+    \x20           raise RuntimeError('sensor table exhausted at tick 500')\n\
+    \x20       return super().step(tick, x)\n\
+    Flaky.main()\n";
+
+#[test]
+fn a_python_controller_that_raises_once_active_is_restarted_with_the_reason() {
+    let _machine = common::shared();
+    let Some(py) = python() else { return };
+    let dir = scratch("python-restart");
+    let gains = python_lqi(&dir, &py).pop().expect("gains file");
+    let script = format!("{:?}", repo("examples/python/minimal_lqi.py"));
+    let code = FLAKY.replace("SCRIPT", &script);
+    let scen = scenario(
+        &dir,
+        "flaky.toml",
+        &[("flaky", vec![py, "-c".into(), code, gains])],
+    );
+    let files = RunFiles::new(&dir, "py-restart");
+    let args = [
+        "--lockstep",
+        "--scenario",
+        scen.to_str().expect("utf-8"),
+        "--duration",
+        "10",
+    ];
+    let mut run_args = files.run_args(&args);
+    run_args.extend(["--controller", "flaky"]);
+    let out = helirig_command(&run_args)
+        .env("PYTHONPATH", repo("python"))
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", text(&out));
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains("controller-1 died (exit status: 1: RuntimeError: sensor table exhausted"),
+        "{said}"
+    );
+    let s = summary(&files.summary);
+    assert_eq!(
+        (s["ticks"].as_u64(), s["restarts"].as_u64()),
+        (Some(1000), Some(1))
+    );
+    // The plant holds while the controller restarts (the fault tests' count for a kill).
+    assert!(
+        s["held_ticks"]
+            .as_u64()
+            .is_some_and(|h| (1..=3).contains(&h)),
+        "{s}"
+    );
     assert_no_stale_resources(&files.run_id);
 }
