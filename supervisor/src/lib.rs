@@ -7,6 +7,7 @@ pub mod compare;
 pub mod guidance;
 pub mod inproc;
 pub mod launch;
+pub mod named;
 pub mod noise;
 pub mod plan;
 pub mod progress;

@@ -42,9 +42,24 @@ pub fn spawn(
     args: &[String],
     run_token: u64,
 ) -> std::io::Result<NodeProcess> {
+    spawn_with_env(exe, name, args, run_token, &[])
+}
+
+/// [`spawn`] with `env` added to the inherited environment.
+///
+/// # Errors
+/// The spawn error.
+pub fn spawn_with_env(
+    exe: &Path,
+    name: &str,
+    args: &[String],
+    run_token: u64,
+    env: &[(&str, &str)],
+) -> std::io::Result<NodeProcess> {
     let mut child = std::process::Command::new(exe)
         .args(args)
         .env(wire::TOKEN_ENV, run_token.to_string())
+        .envs(env.iter().copied())
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
