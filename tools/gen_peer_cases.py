@@ -10,11 +10,11 @@ reference refined in mpmath (tools/mp_riccati.py) arbitrates and the peers' rela
 against it are recorded. Only matrices and answers are taken from the peers' test files, none of
 their code: the cases are captured by calling the test functions with the solvers wrapped.
 
-    python3 -m venv /work/venv-lti
-    /work/venv-lti/bin/pip install numpy scipy control==0.10.2 slycot mpmath pytest
-    /work/venv-lti/bin/python tools/gen_peer_cases.py > lti/tests/data/peer_cases.txt
+    python3 -m venv venv
+    venv/bin/pip install numpy scipy control==0.10.2 slycot mpmath pytest
+    venv/bin/python tools/gen_peer_cases.py > lti/tests/data/peer_cases.txt
 
-(pytest only because the test modules import it.) Takes about two minutes (mpmath on the
+(pytest only because the test modules import it.) Takes about four minutes on a 2-core VM (mpmath on the
 n = 100 cases). Format: `case NAME KIND key=value…`, then `MATRIX rows cols entries…`
 (row-major) and `scalar NAME value` lines, then `end`.
 """

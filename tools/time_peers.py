@@ -4,7 +4,7 @@
 method='slycot', `hinfsyn`) on the same frozen problems as lti's criterion bench
 (`cargo bench -p lti --bench peers`), read from lti/tests/data/peer_cases.txt.
 
-    /work/venv-lti/bin/python tools/time_peers.py
+    OPENBLAS_NUM_THREADS=1 venv/bin/python tools/time_peers.py   # the venv of gen_peer_cases.py
 
 Each figure is the median over 7 `timeit` repeats of the per-call time (the number of calls per
 repeat chosen by `Timer.autorange`), in microseconds. Run it in the same sitting as the bench.
