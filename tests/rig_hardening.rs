@@ -49,17 +49,23 @@ fn nul_separated(path: &str) -> Vec<String> {
         .unwrap_or_default()
 }
 
-#[test]
-fn no_child_carries_the_run_token_on_its_command_line() {
-    let dir = scratch("token-argv");
+/// A real-time run of 20 s with its own registry, once its ticks flow.
+fn flying(name: &str) -> (PathBuf, RunFiles, std::process::Child) {
+    let dir = scratch(name);
     let registry = dir.join("runs");
-    let files = RunFiles::new(&dir, "token-argv");
-    let mut rig = helirig_command(&files.run_args(&["--duration", "20"]))
+    let files = RunFiles::new(&dir, name);
+    let rig = helirig_command(&files.run_args(&["--duration", "20"]))
         .env("HELIRIG_RUN_DIR", &registry)
         .stdout(Stdio::null())
         .spawn()
         .expect("rig starts");
     common::wait_for_recording(&files.record);
+    (registry, files, rig)
+}
+
+#[test]
+fn no_child_carries_the_run_token_on_its_command_line() {
+    let (registry, files, mut rig) = flying("token-argv");
     let kids = children_of(rig.id());
     let mut seen = 0;
     for pid in &kids {
@@ -188,15 +194,7 @@ fn an_aborted_supervisor_and_one_killed_before_registering_leave_nothing() {
 
 #[test]
 fn the_registry_and_the_runs_files_are_the_owners_alone() {
-    let dir = scratch("modes");
-    let registry = dir.join("runs");
-    let files = RunFiles::new(&dir, "modes");
-    let mut rig = helirig_command(&files.run_args(&["--duration", "20"]))
-        .env("HELIRIG_RUN_DIR", &registry)
-        .stdout(Stdio::null())
-        .spawn()
-        .expect("rig starts");
-    common::wait_for_recording(&files.record);
+    let (registry, files, mut rig) = flying("modes");
     let mode = |p: &Path| {
         std::fs::symlink_metadata(p)
             .expect("exists")
