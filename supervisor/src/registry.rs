@@ -202,6 +202,7 @@ pub fn lookup() -> Lookup {
             continue;
         };
         let run = wire::RunConfig::new(run_id);
+        settle(&run);
         match run.close_domain_state() {
             Ok(wire::DomainState::Removed) => {
                 found.cleaned.push(id);
@@ -236,6 +237,22 @@ pub fn lookup() -> Lookup {
     found.cleaned.sort();
     found.pending.sort();
     found
+}
+
+/// How long a node of a dead supervisor may take to finish removing its own files once it has
+/// released its iceoryx2 monitor (it exits within ~50 ms of seeing its parent gone).
+const EXIT_SETTLE: std::time::Duration = std::time::Duration::from_millis(150);
+
+/// Waits [`EXIT_SETTLE`] when the run still has nodes that are not alive: a node on its way out
+/// has released its monitor (it lists as dead) but may still be deleting its own files, and a
+/// cleanup running at the same moment would leave some of them behind.
+fn settle(run: &wire::RunConfig) {
+    if run
+        .node_census()
+        .is_ok_and(|c| c.alive == 0 && c.dead + c.other > 0)
+    {
+        std::thread::sleep(EXIT_SETTLE);
+    }
 }
 
 /// The ids of the running rigs (cleaning up after dead supervisors, see [`lookup`]).
