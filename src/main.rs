@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 mod bench_cmd;
 mod compare_cmd;
+mod realtime_args;
 mod run_cmd;
 
 use run_cmd::SinkArgs;
@@ -50,6 +51,9 @@ enum Command {
     /// Internal: one node process of a running rig (started by `helirig run`).
     #[command(hide = true)]
     Node(NodeArgs),
+    /// Internal: compute until the parent process is gone (`helirig bench --load N`).
+    #[command(hide = true)]
+    Busy,
 }
 
 /// The scenario and what `run` and `compare` may override in it.
@@ -141,6 +145,9 @@ struct NodeArgs {
     /// Bumpless tracking (the controller takes over a running loop).
     #[arg(long)]
     bumpless: bool,
+    /// Real-time scheduling to take, JSON (`supervisor::realtime::Request`).
+    #[arg(long)]
+    realtime: Option<String>,
 }
 
 #[derive(clap::Args)]
@@ -243,6 +250,10 @@ fn run(cli: Cli) -> Result<()> {
         Command::Compare(args) => compare_cmd::compare(&args),
         Command::Bench(args) => bench_cmd::bench(&args),
         Command::Node(args) => node(&args),
+        Command::Busy => {
+            supervisor::realtime::load::burn();
+            Ok(())
+        }
     }
 }
 
@@ -322,8 +333,12 @@ fn node(args: &NodeArgs) -> Result<()> {
     };
     let run: wire::RunConfig = args.run.parse()?;
     let spin = std::time::Duration::from_micros(args.spin_us);
+    let realtime = match &args.realtime {
+        Some(json) => serde_json::from_str(json)?,
+        None => supervisor::realtime::Request::default(),
+    };
     let (reason, counters) =
-        supervisor::launch::run_node(role, &run, args.token, &args.config, spin)?;
+        supervisor::launch::run_node(role, &run, args.token, &args.config, spin, &realtime)?;
     println!("{counters}");
     if reason == wire::ExitReason::ParentGone {
         // The supervisor died without cleaning up: the last node out removes its stale

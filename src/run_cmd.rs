@@ -35,6 +35,8 @@ pub(crate) struct RunArgs {
     /// Do not read stdin for keys (1-5 swap to lqi, lqgi, h2, hinf, mixed; q stops).
     #[arg(long)]
     no_keys: bool,
+    #[command(flatten)]
+    realtime: crate::realtime_args::RealtimeArgs,
     /// Internal (tests): use this run id instead of a generated one.
     #[arg(long, hide = true, value_name = "ID")]
     run_id: Option<String>,
@@ -90,6 +92,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
     if args.no_bumpless {
         config.controller.bumpless = false;
     }
+    args.realtime.apply(&mut config)?;
     let sink = args.sink.sink(&config.scenario);
     let request = supervisor::launch::RunRequest {
         sink,

@@ -1,15 +1,14 @@
-//! `helirig run` and `helirig node`: from parsed arguments to a flown, recorded, summarized run,
-//! and the entry point of each node process.
+//! `helirig run`: from parsed arguments to a flown, recorded, summarized run. The entry point
+//! of each node process (`helirig node`) is in [`crate::node`], re-exported here.
 
+pub use crate::node::{NodeError, NodeRole, run_node};
 use crate::recording;
 use crate::rig::{self, RigError, RigOptions, RigOutcome};
 use crate::setup::{RunConfig, Setup, SetupError};
 use crate::summary::{HopLatency, Metrics, Percentiles, RunSummary, node_reports, rejected_total};
 use crate::viz::{self, Viz};
-use controller::Kind;
 use std::path::PathBuf;
-use std::time::Duration;
-use wire::{ExitReason, RunId};
+use wire::RunId;
 
 /// What `helirig run` was asked.
 #[derive(Debug, Clone)]
@@ -133,6 +132,8 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         lockstep: req.lockstep,
         progress: req.progress,
         keys: req.keys,
+        realtime: req.config.realtime.clone(),
+        inherited_cpus: crate::realtime::current_cpus(),
     };
     let mut writer = match &req.record {
         Some(p) => Some(recording::Writer::create(
@@ -251,6 +252,7 @@ pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcom
         interrupted: o.interrupted,
         fatal: o.fatal.clone(),
         nodes: node_reports(&o.node_exits),
+        realtime: crate::realtime::RealtimeSummary::of(&o.clock, &o.node_exits),
     }
 }
 
@@ -269,6 +271,7 @@ pub fn table(s: &RunSummary) -> String {
          its hops, p50 / p99  tick → plant {:.1} / {:.1}   plant → command {:.1} / {:.1}   \
          command → plant {:.1} / {:.1} us\n\
          tick jitter          p50 {:.1}  p99 {:.1}  max {:.1} us\n\
+         scheduling           {}\n\
          final position       [{:.1}, {:.1}, {:.1}] ft (north, east, down)",
         s.run_id,
         s.scenario,
@@ -306,92 +309,9 @@ pub fn table(s: &RunSummary) -> String {
         s.tick_jitter_us.p50,
         s.tick_jitter_us.p99,
         s.tick_jitter_us.max,
+        s.realtime.line(),
         s.final_position_ft[0],
         s.final_position_ft[1],
         s.final_position_ft[2],
     )
-}
-
-/// Which node a `helirig node` process is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum NodeRole {
-    /// The plant.
-    Plant,
-    /// The Kalman estimator.
-    Estimator,
-    /// A controller of `kind` with wire id `id`.
-    Controller {
-        /// Design.
-        kind: Kind,
-        /// Wire id.
-        id: u32,
-        /// Bumpless tracking (a controller that takes over a running loop).
-        bumpless: bool,
-    },
-}
-
-/// Why a node process failed.
-#[derive(Debug, thiserror::Error)]
-pub enum NodeError {
-    /// The configuration argument.
-    #[error("node configuration: {0}")]
-    Config(#[from] serde_json::Error),
-    /// The designs.
-    #[error(transparent)]
-    Setup(#[from] SetupError),
-    /// IPC.
-    #[error(transparent)]
-    Wire(#[from] wire::WireError),
-}
-
-/// Runs one node process; returns how it ended and its counters as a JSON line.
-///
-/// # Errors
-/// [`NodeError`].
-pub fn run_node(
-    role: NodeRole,
-    run: &wire::RunConfig,
-    token: u64,
-    config_json: &str,
-    spin: Duration,
-) -> Result<(ExitReason, String), NodeError> {
-    let config: RunConfig = serde_json::from_str(config_json)?;
-    let setup = Setup::new(&config)?;
-    let (reason, counters) = match role {
-        NodeRole::Plant => {
-            let (r, c) = plant::run::run(
-                plant::node::PlantNode::new(setup.plant_sim(), token),
-                run,
-                spin,
-            )?;
-            let counters = serde_json::json!({
-                "node": "plant", "rejected": c.rejected, "foreign": c.foreign,
-                "wrong_tick": c.wrong_tick, "held": c.held, "stale": c.stale, "gaps": c.gaps,
-            });
-            (r, counters)
-        }
-        NodeRole::Estimator => {
-            let (r, c) = estimator::run::run(
-                estimator::EstimatorNode::new(setup.filter(), token),
-                run,
-                spin,
-            )?;
-            let counters = serde_json::json!({
-                "node": "estimator", "rejected": c.rejected, "ignored_commands": c.ignored_commands,
-                "stale": c.stale, "gaps": c.gaps, "missing_command": c.missing_command,
-            });
-            (r, counters)
-        }
-        NodeRole::Controller { kind, id, bumpless } => {
-            let logic = controller::node::ControllerNode::new(setup.controller(kind)?, id, token)
-                .with_bumpless(bumpless);
-            let (r, c) = controller::run::run(logic, &format!("controller-{id}"), run, spin)?;
-            let counters = serde_json::json!({
-                "node": format!("controller-{id}"), "kind": kind.name(), "rejected": c.rejected,
-                "gaps": c.gaps, "commands": c.commands,
-            });
-            (r, counters)
-        }
-    };
-    Ok((reason, counters.to_string()))
 }

@@ -2,6 +2,7 @@
 //! serde (`deny_unknown_fields`); every error names the file, line and field.
 
 use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
+use crate::realtime::RealtimeSettings;
 use crate::reference::Reference;
 use controller::{DesignWeights, Kind};
 use serde::{Deserialize, Serialize};
@@ -59,6 +60,14 @@ pub struct Scenario {
     /// How dead nodes are restarted (`[restart]`: `attempts`, `backoff_ticks` in ticks).
     #[serde(default)]
     pub restart: RestartPolicy,
+    /// Real-time scheduling (`[realtime]`: `enabled`, `priority`, `supervisor_priority`,
+    /// `lock_memory`, `[realtime.cpus]`).
+    #[serde(default = "default_realtime")]
+    pub realtime: Spanned<RealtimeSettings>,
+}
+
+fn default_realtime() -> Spanned<RealtimeSettings> {
+    Spanned::new(0..0, RealtimeSettings::default())
 }
 
 fn default_model() -> String {
@@ -272,6 +281,13 @@ impl Scenario {
                     format!("{at} must be a non-negative number of seconds"),
                 ));
             }
+        }
+        if let Some((field, message)) = s.realtime.get_ref().problem() {
+            return Err(invalid(
+                &format!("realtime.{field}"),
+                s.realtime.span(),
+                message,
+            ));
         }
         if let Some(c) = &s.controller.command
             && c.is_empty()

@@ -50,6 +50,9 @@ pub struct RunConfig {
     /// Restart policy for dead nodes.
     #[serde(default)]
     pub restart: RestartPolicy,
+    /// Real-time scheduling (scenario `[realtime]`, then `--rt-priority` / `--no-rt`).
+    #[serde(default)]
+    pub realtime: crate::realtime::RealtimeSettings,
 }
 
 impl RunConfig {
@@ -69,6 +72,7 @@ impl RunConfig {
             swaps: s.swap.iter().map(|w| w.get_ref().clone()).collect(),
             faults: s.fault.iter().map(|f| f.get_ref().clone()).collect(),
             restart: s.restart,
+            realtime: s.realtime.get_ref().clone(),
         }
     }
 

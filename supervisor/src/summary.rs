@@ -220,6 +220,9 @@ pub struct RunSummary {
     /// printed at exit, its exit status and whether the supervisor had to kill it.
     #[serde(default)]
     pub nodes: Vec<serde_json::Value>,
+    /// Real-time scheduling: the kernel, and what each process actually got.
+    #[serde(default)]
+    pub realtime: crate::realtime::RealtimeSummary,
 }
 
 /// Each node's counters with how it ended, for [`RunSummary::nodes`].

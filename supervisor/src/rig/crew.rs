@@ -61,8 +61,11 @@ pub struct Crew {
     next_id: u32,
 }
 
-/// The node arguments every `helirig node` process gets.
+/// The node arguments every `helirig node` process gets (`role`: plant, estimator, controller).
 pub fn node_args(role: &str, opts: &RigOptions, config_json: &str, spin: Duration) -> Vec<String> {
+    let realtime = opts
+        .realtime
+        .node_request(role, &opts.inherited_cpus, opts.lockstep);
     vec![
         "node".into(),
         role.into(),
@@ -74,6 +77,8 @@ pub fn node_args(role: &str, opts: &RigOptions, config_json: &str, spin: Duratio
         config_json.into(),
         "--spin-us".into(),
         spin.as_micros().to_string(),
+        "--realtime".into(),
+        serde_json::to_string(&realtime).unwrap_or_default(),
     ]
 }
 

@@ -67,6 +67,11 @@ pub struct RigOptions {
     pub progress: bool,
     /// Read keys from stdin during the flight (see [`keys`]).
     pub keys: bool,
+    /// Real-time scheduling of the clock thread and the nodes (real-time runs only).
+    pub realtime: crate::realtime::RealtimeSettings,
+    /// The CPUs the supervisor may run on before its clock thread is pinned: what a node
+    /// without its own CPU list gets (see [`crate::realtime::RealtimeSettings::node_request`]).
+    pub inherited_cpus: Vec<usize>,
 }
 
 /// Why the rig could not fly.
@@ -123,6 +128,8 @@ pub struct RigOutcome {
     pub restarts: u64,
     /// The controller active at the end (kind, or `external`).
     pub final_controller: String,
+    /// What the supervisor's clock thread got and what happened to it during the tick loop.
+    pub clock: crate::realtime::ClockReport,
 }
 
 /// What the flight hands out while it runs.
@@ -298,7 +305,10 @@ pub fn fly(
     if opts.progress && f.keys.as_ref().is_some_and(keys::Keys::on_terminal) {
         eprintln!("{}", keys::help());
     }
-    let flown = f.fly_ticks(&node, &ticks, out)?;
+    let clock_rt = crate::realtime::ClockRun::enter(opts);
+    let flown = f.fly_ticks(&node, &ticks, out);
+    let clock = clock_rt.leave(opts);
+    let flown = flown?;
     let (interrupted, wall_time_s, end_tick) =
         (flown.interrupted, flown.wall_time_s, flown.end_tick);
     f.end_swaps(end_tick, out);
@@ -366,5 +376,6 @@ pub fn fly(
         swaps,
         restarts,
         final_controller,
+        clock,
     })
 }
