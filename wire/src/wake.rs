@@ -51,6 +51,8 @@ impl Waiter {
             self.drain()?;
             return Ok(true);
         }
+        // Bounded busy wait: at most `spin` (200 µs lockstep, 400 µs the real-time plant), so a
+        // SCHED_FIFO node never holds a CPU longer than that; then it blocks.
         while start.elapsed() < self.spin {
             std::thread::yield_now();
             if poll()? {
@@ -101,6 +103,9 @@ impl Waiter {
             std::thread::sleep(sleep);
         }
         let give_up_ns = due_ns.saturating_add(u64::try_from(grace.as_nanos()).unwrap_or(u64::MAX));
+        // Bounded busy wait: from `lead` before the due time to `grace` after it (500 µs with
+        // `crate::anticipate`'s window; a due time already past gives one poll), yielding
+        // between polls; a SCHED_FIFO node then blocks in `wait`.
         loop {
             if poll()? {
                 self.drain()?;
@@ -133,6 +138,7 @@ impl Waiter {
             if poll(&ids)? {
                 return Ok(true);
             }
+            // Bounded as in `wait`: spin at most `spin`, then block.
             if start.elapsed() < self.spin {
                 std::thread::yield_now();
                 continue;

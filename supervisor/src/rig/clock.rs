@@ -36,6 +36,10 @@ impl Clock {
         if deadline > now + SPIN_LEAD {
             std::thread::sleep(deadline - now - SPIN_LEAD);
         }
+        // Bounded busy wait: at most SPIN_LEAD (plus the sleep's overshoot) per tick. Under
+        // SCHED_FIFO the clock is the highest-priority thread, so its yield gives way to nothing
+        // on its CPU: the bound is what leaves the nodes room (they run on the other CPUs or
+        // before the spin starts).
         while Instant::now() < deadline {
             std::thread::yield_now();
         }
