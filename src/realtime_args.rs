@@ -1,12 +1,12 @@
-//! The real-time flags of `helirig run` and `helirig bench`: `--rt-priority N` and `--no-rt`
-//! over the scenario's `[realtime]` section.
+//! The real-time flags of `helirig run` (`--rt-priority N`, `--no-rt`) and of `helirig bench`
+//! (`--rt-priority N`) over the scenario's `[realtime]` section.
 
 use crate::UsageError;
 use anyhow::Result;
 
 #[derive(clap::Args)]
 pub(crate) struct RealtimeArgs {
-    /// SCHED_FIFO priority of the node processes (the supervisor's clock thread runs one
+    /// SCHED_FIFO priority of the node processes, 1-97 (the supervisor's clock thread runs one
     /// above); overrides the scenario's `[realtime] priority`.
     #[arg(long, value_name = "N")]
     rt_priority: Option<u8>,
@@ -21,23 +21,30 @@ impl RealtimeArgs {
     /// # Errors
     /// [`UsageError`] for a priority out of range.
     pub(crate) fn apply(&self, config: &mut supervisor::RunConfig) -> Result<()> {
-        let rt = &mut config.realtime;
         if self.no_rt {
-            rt.enabled = false;
+            config.realtime.enabled = false;
         }
-        if let Some(p) = self.rt_priority {
-            rt.enabled = true;
-            rt.priority = p;
-            rt.supervisor_priority = None;
-            if let Some((field, message)) = rt.problem() {
-                let flag = if field == "priority" {
-                    "--rt-priority".to_owned()
-                } else {
-                    format!("--rt-priority ({field})")
-                };
-                return Err(UsageError(format!("{flag}: {message}")).into());
-            }
+        set_priority(config, self.rt_priority)
+    }
+}
+
+/// `--rt-priority N`: real-time scheduling on, the nodes at N, the supervisor at N + 1.
+///
+/// # Errors
+/// [`UsageError`] for a priority out of range.
+pub(crate) fn set_priority(config: &mut supervisor::RunConfig, p: Option<u8>) -> Result<()> {
+    let Some(p) = p else { return Ok(()) };
+    let rt = &mut config.realtime;
+    rt.enabled = true;
+    rt.priority = p;
+    rt.supervisor_priority = None;
+    match rt.problem() {
+        Some((field, message)) if field == "priority" => {
+            Err(UsageError(format!("--rt-priority: {message}")).into())
         }
-        Ok(())
+        Some((field, message)) => {
+            Err(UsageError(format!("--rt-priority ({field}): {message}")).into())
+        }
+        None => Ok(()),
     }
 }

@@ -16,6 +16,8 @@ fn bench_reports_every_part_of_the_budget() {
         "1",
         "--design-repeats",
         "1",
+        "--load",
+        "1",
     ]);
     assert!(out.status.success(), "{}", text(&out));
     let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
@@ -39,16 +41,48 @@ fn bench_reports_every_part_of_the_budget() {
     assert!(inproc > 0.0 && lockstep > 0.0, "{r}");
     let ratio = r["lockstep_ratio"].as_f64().expect("ratio");
     assert!(((ratio - lockstep / inproc) / ratio).abs() < 1e-12, "{r}");
-    assert_eq!(r["real_time_ticks"], 100);
-    for key in ["loop_latency_us", "tick_jitter_us"] {
-        let p = &r[key];
-        let (p50, p99, max) = (
-            p["p50"].as_f64().expect("p50"),
-            p["p99"].as_f64().expect("p99"),
-            p["max"].as_f64().expect("max"),
-        );
-        assert!(0.0 <= p50 && p50 <= p99 && p99 <= max, "{key}: {p}");
+    assert_eq!(r["load"], 1);
+    assert!(r["kernel"]["preempt_rt"].is_boolean(), "{r}");
+    let parts = r["real_time"].as_array().expect("real-time runs");
+    assert_eq!(parts.len(), 2, "with and without real-time scheduling: {r}");
+    assert_eq!(parts[0]["rt_requested"], true);
+    assert_eq!(parts[1]["rt_requested"], false);
+    for part in parts {
+        assert_eq!(part["ticks"], 100, "{part}");
+        for key in ["loop_latency_us", "tick_jitter_us"] {
+            let p = &part[key];
+            let (p50, p99, max) = (
+                p["p50"].as_f64().expect("p50"),
+                p["p99"].as_f64().expect("p99"),
+                p["max"].as_f64().expect("max"),
+            );
+            assert!(0.0 <= p50 && p50 <= p99 && p99 <= max, "{key}: {p}");
+        }
+        assert!(part["loop_latency_us"]["p50"].as_f64().expect("p50") > 0.0);
+        assert!(part["deadline_misses"].as_u64().is_some());
+        let procs = part["realtime"]["processes"].as_array().expect("processes");
+        assert_eq!(procs.len(), 4, "supervisor and three nodes: {part}");
+        let all_fifo = procs.iter().all(|p| p["policy"] == "fifo");
+        assert_eq!(part["rt_granted"], all_fifo, "{part}");
     }
-    assert!(r["loop_latency_us"]["p50"].as_f64().expect("p50") > 0.0);
-    assert!(r["deadline_misses"].as_u64().is_some());
+    let normal = parts[1]["realtime"]["processes"]
+        .as_array()
+        .expect("processes");
+    assert!(
+        normal.iter().all(|p| p["policy"] == "other"),
+        "--no-rt part: {normal:?}"
+    );
+    assert_eq!(busy_processes(), 0, "the load is stopped with the bench");
+}
+
+/// How many `helirig busy` processes run on this machine.
+fn busy_processes() -> usize {
+    let exe = env!("CARGO_BIN_EXE_helirig");
+    std::fs::read_dir("/proc")
+        .map(|d| {
+            d.filter_map(|e| std::fs::read(e.ok()?.path().join("cmdline")).ok())
+                .filter(|c| c.starts_with(exe.as_bytes()) && c.ends_with(b"\0busy\0"))
+                .count()
+        })
+        .unwrap_or(0)
 }

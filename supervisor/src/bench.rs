@@ -1,15 +1,29 @@
 //! `helirig bench`: the performance budget of DESIGN.md measured in one sitting on this
 //! machine — design times, the in-process loop, the lockstep rig and its ratio to the
-//! in-process loop, and a real-time run's loop latency, tick jitter and deadline misses.
+//! in-process loop, and real-time runs' loop latency, tick jitter and deadline misses, with and
+//! without real-time scheduling, optionally beside N busy processes (`--load N`).
 //! Numbers are reported, never judged: a benchmark is not a test.
 
 use crate::inproc;
 use crate::launch::{self, LaunchError, RunRequest};
+use crate::realtime::{KernelInfo, RealtimeSummary, load::Load};
 use crate::setup::Setup;
 use crate::summary::{HopLatency, Percentiles};
 use controller::Kind;
 use serde::Serialize;
 use std::time::Instant;
+
+/// Which real-time runs the bench flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Scheduling {
+    /// One with real-time scheduling, then one without, in the same sitting.
+    Both,
+    /// Only with real-time scheduling (a soak).
+    Rt,
+    /// Only at normal priority.
+    Other,
+}
 
 /// How long each part runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,8 +32,12 @@ pub struct BenchPlan {
     pub design_repeats: usize,
     /// Simulated seconds of the in-process and the lockstep loop.
     pub lockstep_s: f64,
-    /// Simulated (= wall) seconds of the real-time run.
+    /// Simulated (= wall) seconds of each real-time run.
     pub real_time_s: f64,
+    /// Busy processes beside the real-time runs.
+    pub load: usize,
+    /// Which real-time runs.
+    pub scheduling: Scheduling,
 }
 
 impl Default for BenchPlan {
@@ -28,8 +46,32 @@ impl Default for BenchPlan {
             design_repeats: 5,
             lockstep_s: 60.0,
             real_time_s: 10.0,
+            load: 0,
+            scheduling: Scheduling::Both,
         }
     }
+}
+
+/// One real-time run of the bench.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RealTimePart {
+    /// Whether real-time scheduling was asked (`false`: as with `--no-rt`).
+    pub rt_requested: bool,
+    /// Whether every loop process got SCHED_FIFO.
+    pub rt_granted: bool,
+    /// Ticks flown.
+    pub ticks: u64,
+    /// Tick sent → command applied, µs.
+    pub loop_latency_us: Percentiles,
+    /// The loop latency split at its hops (the single IPC hops are tick → plant and
+    /// command → plant), µs.
+    pub hop_latency_us: HopLatency,
+    /// Tick send time − deadline, µs.
+    pub tick_jitter_us: Percentiles,
+    /// Deadline misses.
+    pub deadline_misses: u64,
+    /// What each process got, the clock thread's faults and switches, the steal time.
+    pub realtime: RealtimeSummary,
 }
 
 /// One design's time.
@@ -58,17 +100,12 @@ pub struct BenchReport {
     pub lockstep_ticks_per_s: f64,
     /// `lockstep_ticks_per_s / in_process_ticks_per_s`.
     pub lockstep_ratio: f64,
-    /// Real time: tick sent → command applied, µs.
-    pub loop_latency_us: Percentiles,
-    /// Real time: the loop latency split at its hops (the single IPC hops are tick → plant and
-    /// command → plant), µs.
-    pub hop_latency_us: HopLatency,
-    /// Real time: tick send time − deadline, µs.
-    pub tick_jitter_us: Percentiles,
-    /// Real time: deadline misses.
-    pub deadline_misses: u64,
-    /// Real time: ticks flown.
-    pub real_time_ticks: u64,
+    /// The kernel (PREEMPT_RT or not, real-time throttling).
+    pub kernel: KernelInfo,
+    /// Busy processes that ran beside the real-time runs.
+    pub load: usize,
+    /// The real-time runs, in the order flown (with real-time scheduling first).
+    pub real_time: Vec<RealTimePart>,
 }
 
 fn time_ms(f: &mut dyn FnMut() -> Result<(), LaunchError>) -> Result<f64, LaunchError> {
@@ -127,7 +164,7 @@ pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchEr
 
     req.config.duration_s = plan.real_time_s;
     req.lockstep = false;
-    let real_time = launch::run(&req)?.summary;
+    let real_time = real_time_parts(&req, plan)?;
 
     Ok(BenchReport {
         cpus: std::thread::available_parallelism().map_or(1, usize::from),
@@ -136,12 +173,48 @@ pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchEr
         in_process_ticks_per_s,
         lockstep_ticks_per_s: lockstep.ticks_per_s,
         lockstep_ratio: lockstep.ticks_per_s / in_process_ticks_per_s,
-        loop_latency_us: real_time.loop_latency_us,
-        hop_latency_us: real_time.hop_latency_us,
-        tick_jitter_us: real_time.tick_jitter_us,
-        deadline_misses: real_time.deadline_misses,
-        real_time_ticks: real_time.ticks,
+        kernel: KernelInfo::read(),
+        load: plan.load,
+        real_time,
     })
+}
+
+/// The real-time runs of `plan`, beside `plan.load` busy processes (started before the first
+/// and stopped after the last, so both runs see the same load).
+fn real_time_parts(req: &RunRequest, plan: BenchPlan) -> Result<Vec<RealTimePart>, LaunchError> {
+    let rt = match plan.scheduling {
+        Scheduling::Both => vec![true, false],
+        Scheduling::Rt => vec![true],
+        Scheduling::Other => vec![false],
+    };
+    let _load = Load::start(&req.exe, plan.load).map_err(|source| {
+        LaunchError::Rig(crate::rig::RigError::Spawn {
+            name: "busy load".into(),
+            source,
+        })
+    })?;
+    let mut parts = Vec::with_capacity(rt.len());
+    for on in rt {
+        let mut r = req.clone();
+        r.config.realtime.enabled = on && req.config.realtime.enabled;
+        let s = launch::run(&r)?.summary;
+        let rt_granted = !s.realtime.processes.is_empty()
+            && s.realtime
+                .processes
+                .iter()
+                .all(crate::realtime::Granted::is_fifo);
+        parts.push(RealTimePart {
+            rt_requested: s.realtime.requested,
+            rt_granted,
+            ticks: s.ticks,
+            loop_latency_us: s.loop_latency_us,
+            hop_latency_us: s.hop_latency_us,
+            tick_jitter_us: s.tick_jitter_us,
+            deadline_misses: s.deadline_misses,
+            realtime: s.realtime,
+        });
+    }
+    Ok(parts)
 }
 
 /// The report as text.
@@ -159,33 +232,59 @@ pub fn text(r: &BenchReport) -> String {
     }
     out.push_str(&format!(
         "\nin-process loop        {:>10.0} ticks/s\n\
-         lockstep, 4 processes  {:>10.0} ticks/s   ({:.4} of in-process)\n\
-         real time, {} ticks:   loop latency p50 {:.1}  p99 {:.1}  max {:.1} us\n\
-         {:>23}one hop, tick → plant     p50 {:.1}  p99 {:.1} us\n\
-         {:>23}one hop, command → plant  p50 {:.1}  p99 {:.1} us\n\
-         {:>23}plant → command           p50 {:.1}  p99 {:.1} us (the controller's hop and compute)\n\
-         {:>23}tick jitter  p50 {:.1}  p99 {:.1}  max {:.1} us   deadline misses {}",
+         lockstep, 4 processes  {:>10.0} ticks/s   ({:.4} of in-process)\n\n\
+         real time beside {} busy process(es); {}\n",
         r.in_process_ticks_per_s,
         r.lockstep_ticks_per_s,
         r.lockstep_ratio,
-        r.real_time_ticks,
-        r.loop_latency_us.p50,
-        r.loop_latency_us.p99,
-        r.loop_latency_us.max,
-        "",
-        r.hop_latency_us.tick_to_plant.p50,
-        r.hop_latency_us.tick_to_plant.p99,
-        "",
-        r.hop_latency_us.command_to_plant.p50,
-        r.hop_latency_us.command_to_plant.p99,
-        "",
-        r.hop_latency_us.plant_to_command.p50,
-        r.hop_latency_us.plant_to_command.p99,
-        "",
-        r.tick_jitter_us.p50,
-        r.tick_jitter_us.p99,
-        r.tick_jitter_us.max,
-        r.deadline_misses,
+        r.load,
+        r.kernel.describe(),
     ));
+    for p in &r.real_time {
+        out.push_str(&part_text(p));
+    }
     out
+}
+
+fn part_text(p: &RealTimePart) -> String {
+    let (l, h, j, c) = (
+        &p.loop_latency_us,
+        &p.hop_latency_us,
+        &p.tick_jitter_us,
+        &p.realtime.clock_thread,
+    );
+    let asked = if p.rt_requested {
+        "real-time scheduling"
+    } else {
+        "normal priority (--no-rt)"
+    };
+    format!(
+        "  {asked}, {} ticks: {}\n\
+         \x20   loop latency p50 {:.1}  p99 {:.1}  max {:.1} us\n\
+         \x20   one hop, tick → plant     p50 {:.1}  p99 {:.1} us\n\
+         \x20   one hop, command → plant  p50 {:.1}  p99 {:.1} us\n\
+         \x20   plant → command           p50 {:.1}  p99 {:.1} us (the controller's hop and compute)\n\
+         \x20   tick jitter  p50 {:.1}  p99 {:.1}  max {:.1} us   deadline misses {}\n\
+         \x20   clock thread: {} page faults, {} preemptions; steal {} ms\n",
+        p.ticks,
+        p.realtime.line(),
+        l.p50,
+        l.p99,
+        l.max,
+        h.tick_to_plant.p50,
+        h.tick_to_plant.p99,
+        h.command_to_plant.p50,
+        h.command_to_plant.p99,
+        h.plant_to_command.p50,
+        h.plant_to_command.p99,
+        j.p50,
+        j.p99,
+        j.max,
+        p.deadline_misses,
+        c.minor_faults + c.major_faults,
+        c.involuntary_switches,
+        p.realtime
+            .steal_ms
+            .map_or("?".to_owned(), |s| format!("{s:.0}")),
+    )
 }
