@@ -136,7 +136,7 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         inherited_cpus: crate::realtime::current_cpus(),
     };
     let mut writer = match &req.record {
-        Some(p) => Some(recording::Writer::create(
+        Some(p) => Some(recording::BackgroundWriter::create(
             p,
             &recording::Header::new(run.run_id.as_str(), &setup.model.source, &req.config),
         )?),
@@ -158,12 +158,11 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         0,
         &format!("start: controller {}", req.config.controller.kind),
     );
-    let mut write_error = None;
     let outcome = rig::fly(&setup, &opts, &mut |o| match o {
         rig::RigOutput::Record(r) => {
             viz.record(r);
-            if let Some(Err(e)) = writer.as_mut().map(|w| w.push(r)) {
-                write_error.get_or_insert(e);
+            if let Some(w) = writer.as_mut() {
+                w.push(r);
             }
         }
         rig::RigOutput::Event {
@@ -178,9 +177,6 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         .map_or((0.0, 0), |r| (r.sim_time_s, r.tick));
     viz.event(t, k, &format!("stop: {} ticks", outcome.records.len()));
     let viz = viz.finish()?;
-    if let Some(e) = write_error {
-        return Err(e.into());
-    }
     if let Some(w) = writer {
         w.finish()?;
     }

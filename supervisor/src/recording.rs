@@ -1,6 +1,10 @@
 //! The `--record` file: a versioned header, then one bincode-2 record per tick, written as the
 //! run goes so that an interrupted run still leaves a readable file. The format lives here only.
 
+mod background;
+
+pub use background::BackgroundWriter;
+
 use crate::record::TickRecord;
 use crate::setup::RunConfig;
 use serde::{Deserialize, Serialize};
