@@ -13,8 +13,14 @@ pub struct KernelInfo {
     pub release: String,
     /// A PREEMPT_RT kernel (`/sys/kernel/realtime` is 1, or `uname -v` says PREEMPT_RT).
     pub preempt_rt: bool,
-    /// The preemption model `uname -v` names (`PREEMPT_RT`, `PREEMPT_DYNAMIC`, `PREEMPT`, …).
+    /// The preemption build `uname -v` names (`PREEMPT_RT`, `PREEMPT_DYNAMIC`, `PREEMPT`, …).
     pub preemption: String,
+    /// The preemption model in effect (`none`, `voluntary`, `full`, `lazy`), if it can be told:
+    /// from `/sys/kernel/debug/sched/preempt`, a `preempt=` boot parameter, or the kernel's
+    /// configuration (`/proc/config.gz`). Under `none` and `voluntary` a real-time thread woken
+    /// while another task runs kernel code waits until that task reaches a preemption point.
+    #[serde(default)]
+    pub model: Option<String>,
     /// `/proc/sys/kernel/sched_rt_runtime_us`: real-time tasks may use this much of every
     /// `sched_rt_period_us` per CPU before they are throttled (-1: never), µs.
     pub rt_runtime_us: Option<i64>,
@@ -45,10 +51,17 @@ impl KernelInfo {
             .unwrap_or("none named")
             .to_owned();
         let num = |p: &str| read_trimmed(p).and_then(|s| s.parse().ok());
+        let preempt_rt = sys_realtime || preemption == "PREEMPT_RT";
+        let model = if preempt_rt {
+            Some("full".to_owned())
+        } else {
+            preemption_model(&preemption)
+        };
         Self {
             release: release.to_owned(),
-            preempt_rt: sys_realtime || preemption == "PREEMPT_RT",
+            preempt_rt,
             preemption,
+            model,
             rt_runtime_us: num("/proc/sys/kernel/sched_rt_runtime_us"),
             rt_period_us: num("/proc/sys/kernel/sched_rt_period_us"),
         }
@@ -57,15 +70,75 @@ impl KernelInfo {
     /// One line for the user.
     pub fn describe(&self) -> String {
         if self.preempt_rt {
-            format!("kernel {} is PREEMPT_RT", self.release)
-        } else {
-            format!(
-                "kernel {} is not PREEMPT_RT ({}): expect occasional wake-ups late by up to a \
-                 few ms under load",
-                self.release, self.preemption
-            )
+            return format!("kernel {} is PREEMPT_RT", self.release);
         }
+        let model = self.model.as_deref().unwrap_or("unknown");
+        let advice = match model {
+            "none" | "voluntary" => {
+                ": a real-time wake-up waits for the kernel code of other tasks (milliseconds \
+                 beside a linker); boot with preempt=full or use a PREEMPT_RT kernel"
+            }
+            _ => ": expect occasional wake-ups late by up to a few ms under load",
+        };
+        format!(
+            "kernel {} is not PREEMPT_RT ({}, preemption {model}){advice}",
+            self.release, self.preemption
+        )
     }
+}
+
+/// The preemption model in effect, from the first source that tells.
+fn preemption_model(preemption: &str) -> Option<String> {
+    if let Some(s) = read_trimmed("/sys/kernel/debug/sched/preempt")
+        && let Some(m) = parse_debugfs_preempt(&s)
+    {
+        return Some(m);
+    }
+    let cmdline = read_trimmed("/proc/cmdline").unwrap_or_default();
+    if let Some(m) = cmdline
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("preempt="))
+    {
+        return Some(m.to_owned());
+    }
+    if let Some(m) = config_model() {
+        return Some(m);
+    }
+    // A kernel built PREEMPT without the dynamic switch is fully preemptible.
+    (preemption == "PREEMPT").then(|| "full".to_owned())
+}
+
+/// `none (voluntary) full` → `voluntary`.
+pub fn parse_debugfs_preempt(text: &str) -> Option<String> {
+    let start = text.find('(')?;
+    let end = text[start..].find(')')? + start;
+    Some(text[start + 1..end].to_owned())
+}
+
+/// The model chosen in the kernel's configuration (the default of a PREEMPT_DYNAMIC kernel
+/// booted without `preempt=`).
+fn config_model() -> Option<String> {
+    use std::io::Read;
+    let file = std::fs::File::open("/proc/config.gz").ok()?;
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(file)
+        .read_to_string(&mut text)
+        .ok()?;
+    parse_config_model(&text)
+}
+
+/// The `CONFIG_PREEMPT_*` choice of a kernel configuration.
+pub fn parse_config_model(config: &str) -> Option<String> {
+    let set = |name: &str| config.lines().any(|l| l == format!("{name}=y"));
+    [
+        ("CONFIG_PREEMPT_NONE", "none"),
+        ("CONFIG_PREEMPT_VOLUNTARY", "voluntary"),
+        ("CONFIG_PREEMPT_LAZY", "lazy"),
+        ("CONFIG_PREEMPT", "full"),
+    ]
+    .into_iter()
+    .find(|(name, _)| set(name))
+    .map(|(_, model)| model.to_owned())
 }
 
 /// What the kernel counted for one thread (`/proc/thread-self/stat` and `status`).
@@ -158,6 +231,30 @@ mod tests {
         assert_eq!(dynamic.preemption, "PREEMPT_DYNAMIC");
         assert!(dynamic.describe().contains("not PREEMPT_RT"));
         assert!(KernelInfo::from_parts("6.12", "#1 SMP", true).preempt_rt);
+    }
+
+    #[test]
+    fn the_preemption_model_is_read_from_debugfs_or_the_configuration() {
+        assert_eq!(
+            parse_debugfs_preempt("none (voluntary) full lazy\n").as_deref(),
+            Some("voluntary")
+        );
+        assert_eq!(parse_debugfs_preempt("full"), None);
+        let config = "CONFIG_PREEMPT_BUILD=y\nCONFIG_PREEMPT_NONE=y\n# CONFIG_PREEMPT is not set\n\
+                      CONFIG_PREEMPT_DYNAMIC=y\n";
+        assert_eq!(parse_config_model(config).as_deref(), Some("none"));
+        let full = "CONFIG_PREEMPT=y\nCONFIG_PREEMPT_COUNT=y\n";
+        assert_eq!(parse_config_model(full).as_deref(), Some("full"));
+        assert_eq!(parse_config_model("CONFIG_HZ=250\n"), None);
+        let none = KernelInfo {
+            model: Some("none".into()),
+            ..KernelInfo::default()
+        };
+        assert!(
+            none.describe().contains("preempt=full"),
+            "{}",
+            none.describe()
+        );
     }
 
     #[test]
