@@ -7,6 +7,7 @@ use std::process::ExitCode;
 mod bench_cmd;
 mod compare_cmd;
 mod layout_cmd;
+mod realtime_args;
 mod run_cmd;
 
 use run_cmd::SinkArgs;
@@ -56,6 +57,9 @@ enum Command {
     /// Internal: the wire's sample layouts and protocol numbers as JSON (for other languages).
     #[command(hide = true)]
     WireLayout,
+    /// Internal: compute until the parent process is gone (`helirig bench --load N`).
+    #[command(hide = true)]
+    Busy,
 }
 
 /// The scenario and what `run` and `compare` may override in it.
@@ -181,6 +185,9 @@ struct NodeArgs {
     /// Bumpless tracking (the controller takes over a running loop).
     #[arg(long)]
     bumpless: bool,
+    /// Real-time scheduling to take, JSON (`supervisor::realtime::Request`).
+    #[arg(long)]
+    realtime: Option<String>,
 }
 
 #[derive(clap::Args)]
@@ -287,6 +294,10 @@ fn run(cli: Cli) -> Result<()> {
         Command::Clean => clean(),
         Command::Node(args) => node(&args),
         Command::WireLayout => layout_cmd::print(),
+        Command::Busy => {
+            supervisor::realtime::load::burn();
+            Ok(())
+        }
     }
 }
 
@@ -393,8 +404,18 @@ fn node(args: &NodeArgs) -> Result<()> {
     };
     let run: wire::RunConfig = args.run.parse()?;
     let spin = std::time::Duration::from_micros(args.spin_us);
-    let (reason, counters) =
-        supervisor::launch::run_node(role, &run, wire::token_from_env()?, &args.config, spin)?;
+    let realtime = match &args.realtime {
+        Some(json) => serde_json::from_str(json)?,
+        None => supervisor::realtime::Request::default(),
+    };
+    let (reason, counters) = supervisor::launch::run_node(
+        role,
+        &run,
+        wire::token_from_env()?,
+        &args.config,
+        spin,
+        &realtime,
+    )?;
     println!("{counters}");
     if reason == wire::ExitReason::ParentGone {
         // The supervisor died without cleaning up: the last node out removes its stale

@@ -1,15 +1,14 @@
-//! `helirig run` and `helirig node`: from parsed arguments to a flown, recorded, summarized run,
-//! and the entry point of each node process.
+//! `helirig run`: from parsed arguments to a flown, recorded, summarized run. The entry point
+//! of each node process (`helirig node`) is in [`crate::node`], re-exported here.
 
+pub use crate::node::{NodeError, NodeRole, run_node};
 use crate::recording;
 use crate::rig::{self, RigError, RigOptions, RigOutcome};
 use crate::setup::{RunConfig, Setup, SetupError};
 use crate::summary::{Percentiles, RunSummary, node_reports, rejected_total};
 use crate::viz::{self, Viz};
-use controller::Kind;
 use std::path::PathBuf;
-use std::time::Duration;
-use wire::{ExitReason, RunId};
+use wire::RunId;
 
 /// What `helirig run` was asked.
 #[derive(Debug, Clone)]
@@ -143,9 +142,11 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         lockstep: req.lockstep,
         progress: req.progress,
         keys: req.keys,
+        realtime: req.config.realtime.clone(),
+        inherited_cpus: crate::realtime::current_cpus(),
     };
     let mut writer = match &req.record {
-        Some(p) => Some(recording::Writer::create(
+        Some(p) => Some(recording::BackgroundWriter::create(
             p,
             &recording::Header::new(run.run_id.as_str(), &setup.model.source, &req.config),
         )?),
@@ -163,12 +164,11 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         },
     )?;
     viz.event(0.0, 0, &format!("start: controller {start_label}"));
-    let mut write_error = None;
     let outcome = rig::fly(&setup, &opts, &mut |o| match o {
         rig::RigOutput::Record(r) => {
             viz.record(r);
-            if let Some(Err(e)) = writer.as_mut().map(|w| w.push(r)) {
-                write_error.get_or_insert(e);
+            if let Some(w) = writer.as_mut() {
+                w.push(r);
             }
         }
         rig::RigOutput::Event {
@@ -183,9 +183,6 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         .map_or((0.0, 0), |r| (r.sim_time_s, r.tick));
     viz.event(t, k, &format!("stop: {} ticks", outcome.stats.ticks()));
     let viz = viz.finish()?;
-    if let Some(e) = write_error {
-        return Err(e.into());
-    }
     if let Some(w) = writer {
         w.finish()?;
     }
@@ -252,6 +249,7 @@ pub fn summarize(config: &RunConfig, lockstep: bool, run_id: &str, o: &RigOutcom
         interrupted: o.interrupted,
         fatal: o.fatal.clone(),
         nodes: node_reports(&o.node_exits),
+        realtime: crate::realtime::RealtimeSummary::of(&o.clock, &o.node_exits),
     }
 }
 
@@ -270,6 +268,7 @@ pub fn table(s: &RunSummary) -> String {
          its hops, p50 / p99  tick → plant {:.1} / {:.1}   plant → command {:.1} / {:.1}   \
          command → plant {:.1} / {:.1} us\n\
          tick jitter          p50 {:.1}  p99 {:.1}  max {:.1} us\n\
+         scheduling           {}\n\
          final position       [{:.1}, {:.1}, {:.1}] ft (north, east, down)\n\
          position error       horizontal rms {:.2}  max {:.2}  final {:.2}   \
          vertical rms {:.2}  final {:.2} ft ({} frame)",
@@ -309,6 +308,7 @@ pub fn table(s: &RunSummary) -> String {
         s.tick_jitter_us.p50,
         s.tick_jitter_us.p99,
         s.tick_jitter_us.max,
+        s.realtime.line(),
         s.final_position_ft[0],
         s.final_position_ft[1],
         s.final_position_ft[2],
@@ -319,88 +319,4 @@ pub fn table(s: &RunSummary) -> String {
         s.position_error_ft.final_vertical,
         s.frame,
     )
-}
-
-/// Which node a `helirig node` process is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum NodeRole {
-    /// The plant.
-    Plant,
-    /// The Kalman estimator.
-    Estimator,
-    /// A controller of `kind` with wire id `id`.
-    Controller {
-        /// Design.
-        kind: Kind,
-        /// Wire id.
-        id: u32,
-        /// Bumpless tracking (a controller that takes over a running loop).
-        bumpless: bool,
-    },
-}
-
-/// Why a node process failed.
-#[derive(Debug, thiserror::Error)]
-pub enum NodeError {
-    /// The configuration argument.
-    #[error("node configuration: {0}")]
-    Config(#[from] serde_json::Error),
-    /// The designs.
-    #[error(transparent)]
-    Setup(#[from] SetupError),
-    /// IPC.
-    #[error(transparent)]
-    Wire(#[from] wire::WireError),
-}
-
-/// Runs one node process; returns how it ended and its counters as a JSON line.
-///
-/// # Errors
-/// [`NodeError`].
-pub fn run_node(
-    role: NodeRole,
-    run: &wire::RunConfig,
-    token: u64,
-    config_json: &str,
-    spin: Duration,
-) -> Result<(ExitReason, String), NodeError> {
-    let config: RunConfig = serde_json::from_str(config_json)?;
-    let setup = Setup::new(&config)?;
-    let (reason, counters) = match role {
-        NodeRole::Plant => {
-            let (r, c) = plant::run::run(
-                plant::node::PlantNode::new(setup.plant_sim(), token),
-                run,
-                spin,
-            )?;
-            let counters = serde_json::json!({
-                "node": "plant", "rejected": c.rejected, "foreign": c.foreign,
-                "wrong_tick": c.wrong_tick, "held": c.held, "stale": c.stale, "gaps": c.gaps,
-            });
-            (r, counters)
-        }
-        NodeRole::Estimator => {
-            let (r, c) = estimator::run::run(
-                estimator::EstimatorNode::new(setup.filter(), token),
-                run,
-                spin,
-            )?;
-            let counters = serde_json::json!({
-                "node": "estimator", "rejected": c.rejected, "ignored_commands": c.ignored_commands,
-                "stale": c.stale, "gaps": c.gaps, "missing_command": c.missing_command,
-            });
-            (r, counters)
-        }
-        NodeRole::Controller { kind, id, bumpless } => {
-            let logic = controller::node::ControllerNode::new(setup.controller(kind)?, id, token)
-                .with_bumpless(bumpless);
-            let (r, c) = controller::run::run(logic, &format!("controller-{id}"), run, spin)?;
-            let counters = serde_json::json!({
-                "node": format!("controller-{id}"), "kind": kind.name(), "rejected": c.rejected,
-                "gaps": c.gaps, "commands": c.commands,
-            });
-            (r, counters)
-        }
-    };
-    Ok((reason, counters.to_string()))
 }

@@ -4,6 +4,7 @@
 use crate::guidance::GuidanceSettings;
 use crate::named::NamedController;
 use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
+use crate::realtime::RealtimeSettings;
 use crate::trajectory::Reference;
 use controller::{DesignWeights, Kind};
 use serde::{Deserialize, Serialize};
@@ -69,6 +70,14 @@ pub struct Scenario {
     /// Named controller programs (`[controllers.NAME] command = [...]`, `measures`).
     #[serde(default)]
     pub controllers: BTreeMap<String, Spanned<NamedController>>,
+    /// Real-time scheduling (`[realtime]`: `enabled`, `priority`, `supervisor_priority`,
+    /// `lock_memory`, `[realtime.cpus]`).
+    #[serde(default = "default_realtime")]
+    pub realtime: Spanned<RealtimeSettings>,
+}
+
+fn default_realtime() -> Spanned<RealtimeSettings> {
+    Spanned::new(0..0, RealtimeSettings::default())
 }
 
 fn default_model() -> String {
@@ -329,6 +338,13 @@ impl Scenario {
             if let Err(m) = crate::named::resolve(&declared, &w.get_ref().to) {
                 return Err(invalid("swap.to", w.span(), m));
             }
+        }
+        if let Some((field, message)) = s.realtime.get_ref().problem() {
+            return Err(invalid(
+                &format!("realtime.{field}"),
+                s.realtime.span(),
+                message,
+            ));
         }
         if let Some(c) = &s.controller.command
             && c.is_empty()

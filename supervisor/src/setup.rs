@@ -57,6 +57,9 @@ pub struct RunConfig {
     /// Named controller programs (`[controllers.NAME]`).
     #[serde(default)]
     pub controllers: std::collections::BTreeMap<String, crate::named::NamedController>,
+    /// Real-time scheduling (scenario `[realtime]`, then `--rt-priority` / `--no-rt`).
+    #[serde(default)]
+    pub realtime: crate::realtime::RealtimeSettings,
 }
 
 impl RunConfig {
@@ -78,6 +81,7 @@ impl RunConfig {
             faults: s.fault.iter().map(|f| f.get_ref().clone()).collect(),
             restart: s.restart,
             controllers: s.declared_controllers(),
+            realtime: s.realtime.get_ref().clone(),
         }
     }
 
