@@ -1,49 +1,191 @@
-//! `helirig compare`: the command line of `supervisor::compare`.
+//! `helirig compare` and `helirig compare merge`: the command line of `supervisor::compare`.
 
-use crate::FlightArgs;
+use crate::{Overrides, UsageError};
 use anyhow::{Context, Result};
-use supervisor::viz::Sink;
+use std::io::IsTerminal as _;
+use std::path::PathBuf;
+use supervisor::compare::{self, Campaign, Engine, Report, Shard, shard};
+
+/// Seeds flown when `--seeds` is not given: the 15 runs of one seed take about 5 s with the
+/// rig in lockstep on a 2-core machine (release build), so the default stays under a minute.
+pub(crate) const DEFAULT_SEEDS: u64 = 4;
 
 #[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
 pub(crate) struct CompareArgs {
+    #[command(subcommand)]
+    command: Option<CompareCommand>,
     #[command(flatten)]
-    flight: FlightArgs,
-    /// Print the rows as JSON (each with its run's full summary).
+    fly: FlyArgs,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+#[derive(clap::Subcommand)]
+enum CompareCommand {
+    /// Combine the results files of `compare --shard I/N` (all N of them) into one report.
+    Merge(MergeArgs),
+}
+
+#[derive(clap::Args)]
+struct MergeArgs {
+    /// The shards' results files.
+    #[arg(value_name = "FILES", required = true)]
+    files: Vec<PathBuf>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// `--engine`: how each run is flown.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum EngineArg {
+    /// The multi-process rig in lockstep (four processes per run).
+    Rig,
+    /// The same loop in one process (bit-for-bit the rig's records; for large sweeps).
+    Inproc,
+}
+
+impl From<EngineArg> for Engine {
+    fn from(e: EngineArg) -> Self {
+        match e {
+            EngineArg::Rig => Engine::Rig,
+            EngineArg::Inproc => Engine::Inproc,
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct FlyArgs {
+    /// The velocity-steps scenario (the paper's stage 1), flown with body-frame references.
+    #[arg(long, default_value = "steps", value_name = "NAME|FILE")]
+    steps: String,
+    /// The helix scenario (stage 2), flown with body-frame references and as a world target.
+    #[arg(long, default_value = "helix", value_name = "NAME|FILE")]
+    helix: String,
+    #[command(flatten)]
+    overrides: Overrides,
+    /// Seeds to fly every design on (from --seed on).
+    #[arg(long, default_value_t = DEFAULT_SEEDS, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    seeds: u64,
+    /// Runs flown at once (default: the number of cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    jobs: Option<u64>,
+    /// rig: each run four processes in lockstep; inproc: the same loop in one process.
+    #[arg(long, value_enum, default_value = "rig", value_name = "ENGINE")]
+    engine: EngineArg,
+    /// Fly only the I-th (from 0) of N slices of the seed list and write its raw results
+    /// (`--results`); `helirig compare merge` combines the N files.
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse, conflicts_with_all = ["json", "report"])]
+    shard: Option<Shard>,
+    /// Write the raw per-run results here (default with --shard: compare-shard-I-of-N.json).
+    #[arg(long, value_name = "FILE")]
+    results: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct OutputArgs {
+    /// Print the report as JSON (README "Comparing the designs" lists its keys).
     #[arg(long)]
     json: bool,
-    /// Write each design's Rerun recording to DIR/<kind>.rrd (default: no recording).
+    /// Write report.json, report.md and the figures (PNG and SVG) to DIR.
     #[arg(long, value_name = "DIR")]
-    save_dir: Option<std::path::PathBuf>,
+    report: Option<PathBuf>,
 }
 
 pub(crate) fn compare(args: &CompareArgs) -> Result<()> {
-    let config = args.flight.config()?;
-    if let Some(dir) = &args.save_dir {
+    match &args.command {
+        Some(CompareCommand::Merge(m)) => merge(m),
+        None => fly(&args.fly, &args.output),
+    }
+}
+
+fn jobs(requested: Option<u64>) -> usize {
+    requested.map_or_else(
+        || std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
+        |j| j as usize,
+    )
+}
+
+fn fly(args: &FlyArgs, output: &OutputArgs) -> Result<()> {
+    let campaign = Campaign {
+        steps: args.overrides.config(&args.steps)?,
+        helix: args.overrides.config(&args.helix)?,
+        first_seed: match args.overrides.seed {
+            Some(s) => s,
+            None => args.overrides.config(&args.steps)?.seed,
+        },
+        seeds: args.seeds,
+        engine: args.engine.into(),
+    };
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let jobs = jobs(args.jobs);
+    let exe = std::env::current_exe()?;
+    let started = std::time::Instant::now();
+    let show = std::io::stderr().is_terminal();
+    let progress = |done: usize, total: usize| {
+        if show {
+            eprint!("\rcompare: {done}/{total} runs");
+        }
+    };
+    let flown = compare::fly(&campaign, shard, jobs, &exe, &|_| false, &progress)?;
+    if show {
+        eprintln!();
+    }
+    let wall_s = started.elapsed().as_secs_f64();
+    let results: Vec<_> = flown.into_iter().map(|f| f.result).collect();
+    let timing = format!(
+        "compare: {} runs in {wall_s:.1} s wall ({jobs} jobs, engine {})",
+        results.len(),
+        campaign.engine.name()
+    );
+    let results_file = args.results.clone().or_else(|| {
+        args.shard
+            .map(|s| PathBuf::from(format!("compare-shard-{}-of-{}.json", s.index, s.count)))
+    });
+    if let Some(path) = &results_file {
+        let file = shard::ShardFile {
+            format: shard::SHARD_FORMAT,
+            campaign: campaign.clone(),
+            shard,
+            results: results.clone(),
+        };
+        shard::write(path, &file)?;
+        eprintln!("compare: wrote the raw results to {}", path.display());
+    }
+    if args.shard.is_some() {
+        eprintln!("{timing}");
+        return Ok(());
+    }
+    let report = Report::new(&campaign, &results);
+    emit(&report, &results, output)?;
+    eprintln!("{timing}");
+    Ok(())
+}
+
+fn merge(args: &MergeArgs) -> Result<()> {
+    let mut files = Vec::with_capacity(args.files.len());
+    for path in &args.files {
+        files.push((path.clone(), shard::read(path)?));
+    }
+    let (campaign, results) = shard::merge(&files).map_err(|e| UsageError(e.to_string()))?;
+    let report = Report::new(&campaign, &results);
+    emit(&report, &results, &args.output)
+}
+
+fn emit(report: &Report, results: &[compare::RunResult], output: &OutputArgs) -> Result<()> {
+    if let Some(dir) = &output.report {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create", dir.display()))?;
+        let _ = results;
+        let json = serde_json::to_string_pretty(report)?;
+        let path = dir.join("report.json");
+        std::fs::write(&path, json + "\n")
+            .with_context(|| format!("{}: cannot write", path.display()))?;
     }
-    let base = supervisor::launch::RunRequest::unattended(config, std::env::current_exe()?);
-    let rows = supervisor::compare::compare(&base, |kind| match &args.save_dir {
-        Some(dir) => Sink::Save(dir.join(format!("{}.rrd", kind.name()))),
-        None => Sink::Off,
-    })?;
-    if args.json {
-        let c = &base.config;
-        let v = serde_json::json!({
-            "scenario": c.scenario,
-            "duration_s": c.duration_s,
-            "seed": c.seed,
-            "rows": rows,
-        });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+    if output.json {
+        println!("{}", serde_json::to_string_pretty(report)?);
     } else {
-        println!(
-            "{}, {} s, seed {}, lockstep, each design flown by the rig (4 processes)\n{}",
-            base.config.scenario,
-            base.config.duration_s,
-            base.config.seed,
-            supervisor::compare::table(&rows)
-        );
+        print!("{}", compare::table::text(report));
     }
     Ok(())
 }

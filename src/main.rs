@@ -43,7 +43,7 @@ enum Command {
     Replay(ReplayArgs),
     /// Swap the controller of a running rig (live, bumpless, zero ticks lost).
     Swap(SwapArgs),
-    /// Fly every design on one scenario (lockstep, real processes) beside the paper's verdicts.
+    /// Fly every design on the paper's steps and helix over seeds and judge the paper's findings.
     Compare(compare_cmd::CompareArgs),
     /// Measure design times, the lockstep rate beside the in-process loop, real-time latency.
     Bench(bench_cmd::BenchArgs),
@@ -52,16 +52,27 @@ enum Command {
     Node(NodeArgs),
 }
 
-/// The scenario and what `run` and `compare` may override in it.
+/// The scenario and what `run` may override in it.
 #[derive(clap::Args)]
 struct FlightArgs {
     /// A shipped scenario (helix, steps) or a scenario file.
     #[arg(long, default_value = supervisor::scenario::DEFAULT_SCENARIO, value_name = "NAME|FILE")]
     scenario: String,
+    #[command(flatten)]
+    overrides: Overrides,
+    /// Read the trajectory as a world-frame target flown with guidance (world), or as the
+    /// paper's body-frame velocity references (body).
+    #[arg(long, value_enum, value_name = "FRAME")]
+    frame: Option<FrameArg>,
+}
+
+/// What `run` and `compare` may override in a scenario.
+#[derive(clap::Args)]
+struct Overrides {
     /// Override the scenario's model (a shipped name or a path).
     #[arg(long, value_name = "NAME|FILE")]
     model: Option<String>,
-    /// Override the scenario's noise seed.
+    /// Override the scenario's noise seed (compare: the first of its seeds).
     #[arg(long, value_name = "N")]
     seed: Option<u64>,
     /// Override the scenario's duration, seconds.
@@ -70,10 +81,27 @@ struct FlightArgs {
     /// Inject process and measurement noise (on) or fly noise-free (off).
     #[arg(long, value_name = "on|off", value_parser = ["on", "off"])]
     noise: Option<String>,
-    /// Read the trajectory as a world-frame target flown with guidance (world), or as the
-    /// paper's body-frame velocity references (body).
-    #[arg(long, value_enum, value_name = "FRAME")]
-    frame: Option<FrameArg>,
+}
+
+impl Overrides {
+    /// Scenario `name` (shipped or a file) with the overrides applied.
+    fn config(&self, name: &str) -> Result<supervisor::RunConfig> {
+        let (scenario, _) = supervisor::Scenario::load(name)?;
+        let mut config = supervisor::RunConfig::from_scenario(&scenario);
+        if let Some(m) = &self.model {
+            config.model = m.clone();
+        }
+        if let Some(seed) = self.seed {
+            config.seed = seed;
+        }
+        if let Some(d) = self.duration {
+            config.duration_s = d;
+        }
+        if let Some(n) = &self.noise {
+            config.noise.enabled = n == "on";
+        }
+        Ok(config)
+    }
 }
 
 /// `--frame`: how the scenario's trajectory is read.
@@ -97,20 +125,7 @@ impl From<FrameArg> for supervisor::trajectory::Frame {
 impl FlightArgs {
     /// The scenario file with the overrides applied.
     fn config(&self) -> Result<supervisor::RunConfig> {
-        let (scenario, _) = supervisor::Scenario::load(&self.scenario)?;
-        let mut config = supervisor::RunConfig::from_scenario(&scenario);
-        if let Some(m) = &self.model {
-            config.model = m.clone();
-        }
-        if let Some(seed) = self.seed {
-            config.seed = seed;
-        }
-        if let Some(d) = self.duration {
-            config.duration_s = d;
-        }
-        if let Some(n) = &self.noise {
-            config.noise.enabled = n == "on";
-        }
+        let mut config = self.overrides.config(&self.scenario)?;
         if let Some(f) = self.frame {
             config.reference.set_frame(f.into());
         }
@@ -221,6 +236,9 @@ fn main() -> ExitCode {
                         .is_some_and(|s| s.is_user_error())
                     || e.downcast_ref::<supervisor::launch::LaunchError>()
                         .is_some_and(|l| l.is_user_error())
+                    || e.downcast_ref::<supervisor::compare::CompareError>()
+                        .is_some_and(|c| c.is_user_error())
+                    || e.is::<supervisor::compare::shard::ShardError>()
             });
             ExitCode::from(if usage { EXIT_USAGE } else { 1 })
         }

@@ -1,79 +1,103 @@
-//! `helirig compare` end to end: every design flown by the rig on one scenario, each row the
-//! same as a `helirig run --lockstep` of that design with the same seed, the limit verdict
-//! computed from the run, the recordings written where asked.
+//! `helirig compare` end to end: the rig and the in-process engine give identical metrics for a
+//! seed; shards merged give the report of one unsharded run; a bad file is named.
 
 mod common;
 
-use common::{RunFiles, helirig, helirig_rerun, scratch, summary, text};
+use common::{helirig, scratch, text};
+use serde_json::Value;
+
+fn json(args: &[&str]) -> Value {
+    let out = helirig(args);
+    assert!(out.status.success(), "{}", text(&out));
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
 
 #[test]
-fn compare_flies_every_design_like_run_does() {
-    let dir = scratch("compare");
-    let out = helirig(&["compare", "--duration", "5", "--json"]);
-    assert!(out.status.success(), "{}", text(&out));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
-    let rows = v["rows"].as_array().expect("rows");
-    let kinds: Vec<&str> = rows
-        .iter()
-        .map(|r| r["controller"].as_str().expect("kind"))
-        .collect();
-    assert_eq!(kinds, ["lqi", "lqgi", "h2", "hinf", "mixed"]);
-    for r in rows {
-        let s = &r["summary"];
-        assert_eq!(
-            (&s["ticks"], &s["held_ticks"]),
-            (&500.into(), &0.into()),
-            "{r}"
-        );
-        assert_eq!(s["controller"], r["controller"]);
-        assert_eq!(s["mode"], "lockstep");
-        let demand = &s["max_abs_demand_rad"];
-        let largest = ["lat", "lon", "ped", "col"]
-            .iter()
-            .map(|k| demand[*k].as_f64().expect("demand"))
-            .fold(0.0_f64, f64::max);
-        assert_eq!(
-            r["within_limits"],
-            largest <= 30f64.to_radians(),
-            "{}",
-            r["controller"]
-        );
-        assert!(r["paper"]["remark"].as_str().is_some_and(|t| !t.is_empty()));
+fn rig_and_inproc_engines_give_identical_metrics_for_a_seed() {
+    let base = [
+        "compare",
+        "--duration",
+        "3",
+        "--seeds",
+        "1",
+        "--seed",
+        "5",
+        "--json",
+    ];
+    let rig = json(&[&base[..], &["--engine", "rig"]].concat());
+    let inproc = json(&[&base[..], &["--engine", "inproc"]].concat());
+    let runs = rig["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 15, "3 stages x 5 designs");
+    for r in runs {
+        assert_eq!(r["metrics"]["ticks"], 300, "{r}");
+        assert_eq!(r["metrics"]["held_ticks"], 0, "lockstep holds nothing: {r}");
     }
-
-    // The same design through `helirig run` (same scenario, seed, duration): the same flight.
-    let files = RunFiles::new(&dir, "compare-h2");
-    let run = helirig(&files.run_args(&["--lockstep", "--controller", "h2", "--duration", "5"]));
-    assert!(run.status.success(), "{}", text(&run));
-    let alone = summary(&files.summary);
-    let row = &rows[2]["summary"];
-    for key in ["rms_error", "max_abs_input_rad", "final_position_ft"] {
-        assert_eq!(row[key], alone[key], "{key}");
+    assert_eq!(rig["flights"]["engine"], "rig");
+    assert_eq!(inproc["flights"]["engine"], "inproc");
+    for key in ["runs", "findings", "designs"] {
+        assert_eq!(rig[key], inproc[key], "{key} differ between the engines");
     }
 }
 
 #[test]
-fn compare_writes_one_recording_per_design_where_asked() {
-    let dir = scratch("compare-save");
-    let rrd_dir = dir.join("rrd");
-    let out = helirig_rerun(&[
+fn shards_merged_give_the_report_of_one_unsharded_run() {
+    let dir = scratch("compare-shards");
+    let fly = [
         "compare",
+        "--engine",
+        "inproc",
         "--duration",
-        "1",
-        "--save-dir",
-        rrd_dir.to_str().expect("utf-8"),
+        "12",
+        "--seeds",
+        "3",
+    ];
+    let whole = json(&[&fly[..], &["--json"]].concat());
+    let files: Vec<String> = (0..2)
+        .map(|i| {
+            let path = dir.join(format!("shard-{i}.json"));
+            let p = path.to_str().expect("utf-8").to_owned();
+            let shard = format!("{i}/2");
+            let out = helirig(&[&fly[..], &["--shard", &shard, "--results", &p]].concat());
+            assert!(out.status.success(), "{}", text(&out));
+            p
+        })
+        .collect();
+    let merged = json(&["compare", "merge", &files[1], &files[0], "--json"]);
+    assert_eq!(merged, whole, "merge of 2 shards != one run");
+    assert_eq!(whole["flights"]["seeds"], serde_json::json!([1, 2, 3]));
+    assert_eq!(whole["runs"].as_array().map(Vec::len), Some(45));
+
+    // One shard alone, or twice, is not a comparison.
+    let out = helirig(&["compare", "merge", &files[0]]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("shard 1/2 is missing"));
+    let out = helirig(&["compare", "merge", &files[0], &files[0]]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("given twice"));
+}
+
+#[test]
+fn the_text_report_names_each_finding_its_metric_and_verdict() {
+    let out = helirig(&[
+        "compare",
+        "--engine",
+        "inproc",
+        "--duration",
+        "2",
+        "--seeds",
+        "2",
     ]);
     assert!(out.status.success(), "{}", text(&out));
     let table = String::from_utf8_lossy(&out.stdout);
-    assert!(table.contains("designs agree with the paper"), "{table}");
-    for kind in ["lqi", "lqgi", "h2", "hinf", "mixed"] {
-        let path = rrd_dir.join(format!("{kind}.rrd"));
-        let rrd = supervisor::viz::inspect::read_rrd(&path).expect("a Rerun recording");
-        assert_eq!(
-            rrd.temporal_rows.get("velocity/u/true"),
-            Some(&100),
-            "{kind}"
-        );
+    for needle in [
+        "LQI keeps every input within ±30°",
+        "metric    max_abs_demand_deg: largest |demand|",
+        "steady_state_error_ftps: mean |reference − true velocity|",
+        "verdict   ",
+        "findings judged agree with the paper",
+        "rms horizontal ft",
+    ] {
+        assert!(table.contains(needle), "{needle:?} missing:\n{table}");
     }
 }
 
@@ -82,8 +106,17 @@ fn compare_names_a_bad_scenario_file() {
     let dir = scratch("compare-bad");
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "zz = 1\n").expect("write");
-    let out = helirig(&["compare", "--scenario", bad.to_str().expect("utf-8")]);
+    let out = helirig(&["compare", "--steps", bad.to_str().expect("utf-8")]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml:1"), "{err}");
+    let shard = dir.join("shard.json");
+    std::fs::write(&shard, "{\"format\": 1,\n\"campaign\": 3}\n").expect("write");
+    let out = helirig(&["compare", "merge", shard.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("shard.json") && err.contains("line 2"),
+        "{err}"
+    );
 }

@@ -5,7 +5,7 @@
 use crate::guidance::VehiclePose;
 use crate::record::{N_STATES, TickRecord};
 use crate::setup::{Setup, SetupError};
-use controller::{Kind, Measurement};
+use controller::{DiscreteController, Kind, Measurement};
 use nalgebra::DVector;
 
 /// Wire id of the first controller of a run (the rig numbers controller processes from 1).
@@ -16,10 +16,15 @@ pub const FIRST_CONTROLLER_ID: u32 = 1;
 /// # Errors
 /// [`SetupError`] if the controller cannot be designed.
 pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, SetupError> {
+    Ok(fly_with(setup, setup.controller(kind)?, ticks))
+}
+
+/// Flies `setup`'s scenario with an already designed `controller` (at zero state) for `ticks`
+/// ticks: [`fly`] without the design, for sweeps that fly one design on many seeds.
+pub fn fly_with(setup: &Setup, mut controller: DiscreteController, ticks: u64) -> Vec<TickRecord> {
     let ts_s = setup.config.ts_s;
     let mut plant = setup.plant_sim();
     let mut filter = setup.filter();
-    let mut controller = setup.controller(kind)?;
     let mut noise = setup.noise_source();
     let guidance = setup.config.guidance_law();
     // The rig's guidance sees Truth k−1 when it sends tick k: the same pose here.
@@ -80,7 +85,7 @@ pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, Set
         });
         u_prev = out.u_rad;
     }
-    Ok(records)
+    records
 }
 
 fn to_array(v: &DVector<f64>) -> [f64; N_STATES] {

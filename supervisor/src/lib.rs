@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod compare;
+pub mod findings;
 pub mod guidance;
 pub mod inproc;
 pub mod launch;

@@ -1,0 +1,134 @@
+//! The comparison as text: each finding with its definition, its numbers per design (mean and
+//! 95 % interval over the seeds), its verdict and, where it disagrees, the reason found; then
+//! the world-frame position error per design.
+
+use super::Report;
+use crate::findings::judge::{FindingRow, QuantityRow};
+use crate::findings::stats::Spread;
+use crate::findings::{Stage, metrics::definition};
+use std::fmt::Write as _;
+
+/// A number with three significant digits or so.
+pub fn num(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() {
+        format!("{x}")
+    } else if a >= 100.0 {
+        format!("{x:.0}")
+    } else if a >= 10.0 {
+        format!("{x:.1}")
+    } else if a >= 1.0 {
+        format!("{x:.2}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+/// `mean [lo, hi]`, or `mean` for one seed, or `-`.
+pub fn spread(s: Option<&Spread>) -> String {
+    match s {
+        None => "-".to_owned(),
+        Some(Spread {
+            mean,
+            lo: Some(lo),
+            hi: Some(hi),
+            ..
+        }) => format!("{} [{}, {}]", num(*mean), num(*lo), num(*hi)),
+        Some(s) => num(s.mean),
+    }
+}
+
+/// "holds on 7 of 8 seeds (0.88)".
+pub fn fraction(f: &FindingRow) -> String {
+    match f.fraction {
+        Some(x) => format!(
+            "holds on {} of {} seeds ({x:.2})",
+            f.seeds_holding, f.seeds_judged
+        ),
+        None => "not judged (a flight is missing or too short)".to_owned(),
+    }
+}
+
+fn quantity_line(q: &QuantityRow) -> String {
+    let mut line = format!("    {:<14}", format!("{} {}", q.label, q.unit));
+    for d in &q.designs {
+        let _ = write!(
+            line,
+            "  {} {:<22}",
+            d.design.name(),
+            spread(d.spread.as_ref())
+        );
+    }
+    line.trim_end().to_owned()
+}
+
+fn finding(out: &mut String, n: usize, f: &FindingRow) {
+    let _ = writeln!(out, "{n:>2}  {}  [{}]", f.claim, f.source);
+    let _ = writeln!(out, "    metric    {}: {}", f.metric, f.definition);
+    let _ = writeln!(out, "    test      {}", f.test);
+    for q in &f.quantities {
+        let _ = writeln!(out, "{}", quantity_line(q));
+    }
+    let _ = writeln!(out, "    verdict   {}: {}", f.verdict.word(), fraction(f));
+    if let Some(r) = &f.reason {
+        let _ = writeln!(out, "    reason    {r}");
+    }
+}
+
+/// The whole report as text.
+pub fn text(r: &Report) -> String {
+    let fl = &r.flights;
+    let mut out = String::new();
+    let _ = writeln!(out, "paper: {}", r.paper);
+    let seeds = match (fl.seeds.first(), fl.seeds.last()) {
+        (Some(a), Some(b)) => format!("seeds {a}..={b} ({})", fl.seeds.len()),
+        _ => "no seeds".to_owned(),
+    };
+    let _ = writeln!(
+        out,
+        "flown: {} ({} s) and {} ({} s) with body-frame references, the helix also as a \
+         world-frame target; model {}, noise {}, {seeds}, engine {}; each number is the mean \
+         [95 % interval] over the seeds\n",
+        fl.steps_scenario,
+        fl.steps_duration_s,
+        fl.helix_scenario,
+        fl.helix_duration_s,
+        fl.model,
+        if fl.noise { "on" } else { "off" },
+        fl.engine
+    );
+    for (i, f) in r.findings.iter().enumerate() {
+        finding(&mut out, i + 1, f);
+        out.push('\n');
+    }
+    let _ = writeln!(
+        out,
+        "{} of {} findings judged agree with the paper\n",
+        r.agree, r.judged
+    );
+    let _ = writeln!(
+        out,
+        "helix as a world-frame target with guidance ({}):",
+        definition("position_error_ft")
+    );
+    let _ = writeln!(
+        out,
+        "controller  rms horizontal ft         final horizontal ft       rms error u / v / w ft/s"
+    );
+    for d in r.designs.iter().filter(|d| d.stage == Stage::HelixWorld) {
+        let rms: Vec<String> = d
+            .rms_error_ftps
+            .iter()
+            .map(|s| s.as_ref().map_or("-".into(), |s| num(s.mean)))
+            .collect();
+        let _ = writeln!(
+            out,
+            "{:<10}  {:<24}  {:<24}  {}",
+            d.controller.name(),
+            spread(d.position_rms_horizontal_ft.as_ref()),
+            spread(d.position_final_horizontal_ft.as_ref()),
+            rms.join(" / ")
+        );
+    }
+    out
+}
