@@ -1,7 +1,7 @@
 //! `helirig compare` and `helirig compare merge`: the command line of `supervisor::compare`.
 
 use crate::{Overrides, UsageError};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use supervisor::compare::{self, Campaign, Engine, Report, Shard, shard};
@@ -174,13 +174,21 @@ fn merge(args: &MergeArgs) -> Result<()> {
 
 fn emit(report: &Report, results: &[compare::RunResult], output: &OutputArgs) -> Result<()> {
     if let Some(dir) = &output.report {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create", dir.display()))?;
-        let _ = results;
-        let json = serde_json::to_string_pretty(report)?;
-        let path = dir.join("report.json");
-        std::fs::write(&path, json + "\n")
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        let command: Vec<String> = std::env::args()
+            .skip(1)
+            .map(|a| if a.contains(' ') { format!("{a:?}") } else { a })
+            .collect();
+        let pngs = compare::report::write_dir(
+            dir,
+            report,
+            results,
+            &format!("helirig {}", command.join(" ")),
+        )?;
+        eprintln!(
+            "compare: wrote {} (report.json, report.md, {} figures as PNG and SVG)",
+            dir.display(),
+            pngs.len()
+        );
     }
     if output.json {
         println!("{}", serde_json::to_string_pretty(report)?);

@@ -120,3 +120,60 @@ fn compare_names_a_bad_scenario_file() {
         "{err}"
     );
 }
+
+/// Width and height from a PNG's signature and IHDR chunk.
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).expect("figure written");
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{}: not a PNG",
+        path.display()
+    );
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn the_report_directory_holds_the_json_the_page_and_every_figure() {
+    let dir = scratch("compare-report");
+    let out = helirig(&[
+        "compare",
+        "--engine",
+        "inproc",
+        "--duration",
+        "4",
+        "--seeds",
+        "2",
+        "--report",
+        dir.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let printed: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let file: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("report.json")).expect("report.json"),
+    )
+    .expect("JSON");
+    assert_eq!(printed, file, "--json prints what report.json holds");
+    let page = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    assert!(page.contains("| # | the paper (where) |"), "{page}");
+    for (stem, size) in [
+        ("comparison-steps", (1400, 1200)),
+        ("helix-world", (1400, 700)),
+        ("seed-spread", (1800, 1700)),
+        ("tracking-lqi", (1400, 1000)),
+        ("inputs-mixed", (1400, 1150)),
+    ] {
+        let png = dir.join("figures").join(format!("{stem}.png"));
+        assert_eq!(png_size(&png), size, "{stem}");
+        assert!(
+            page.contains(&format!("(figures/{stem}.png)")),
+            "{stem} not on the page"
+        );
+        let svg =
+            std::fs::read_to_string(dir.join("figures").join(format!("{stem}.svg"))).expect("svg");
+        assert!(svg.starts_with("<svg"), "{stem}.svg");
+    }
+}

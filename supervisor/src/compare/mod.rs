@@ -6,6 +6,8 @@
 //! same report.
 
 pub mod engine;
+pub mod figures;
+pub mod markdown;
 pub mod report;
 pub mod shard;
 pub mod table;

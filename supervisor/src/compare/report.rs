@@ -199,3 +199,50 @@ impl Report {
         }
     }
 }
+
+/// The report directory could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A file or the directory.
+    #[error("{path}: cannot write")]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A figure.
+    #[error(transparent)]
+    Plot(#[from] plots::PlotError),
+}
+
+/// Writes `dir/report.json`, `dir/report.md` and `dir/figures/*.{png,svg}` (figures from the
+/// first seed's traces in `results`); `command` is named on the page as what made it. Returns
+/// the PNG files written.
+///
+/// # Errors
+/// [`ReportError`].
+pub fn write_dir(
+    dir: &std::path::Path,
+    report: &Report,
+    results: &[RunResult],
+    command: &str,
+) -> Result<Vec<std::path::PathBuf>, ReportError> {
+    let io = |path: &std::path::Path| {
+        let path = path.to_owned();
+        move |source| ReportError::Io { path, source }
+    };
+    let figures = dir.join("figures");
+    std::fs::create_dir_all(&figures).map_err(io(&figures))?;
+    let json = serde_json::to_string_pretty(report).unwrap_or_default() + "\n";
+    let path = dir.join("report.json");
+    std::fs::write(&path, json).map_err(io(&path))?;
+    let pngs = super::figures::write(&figures, report, results)?;
+    let names: Vec<String> = pngs
+        .iter()
+        .filter_map(|p| p.file_name()?.to_str().map(|n| format!("figures/{n}")))
+        .collect();
+    let path = dir.join("report.md");
+    std::fs::write(&path, super::markdown::page(report, &names, command)).map_err(io(&path))?;
+    Ok(pngs)
+}

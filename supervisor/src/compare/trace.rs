@@ -17,7 +17,8 @@ pub struct Trace {
     pub reference_ftps: Vec<[f64; 3]>,
     /// True velocity u, v, w, ft/s.
     pub true_ftps: Vec<[f64; 3]>,
-    /// The control law's demand before the ±30° limit, lat, lon, ped, col, deg.
+    /// The control law's demand before the ±30° limit, lat, lon, ped, col, deg: per input the
+    /// value of largest magnitude of each block.
     pub demand_deg: Vec<[f64; 4]>,
     /// Vehicle position north, east, down, ft.
     pub position_world_ft: Vec<[f64; 3]>,
@@ -26,7 +27,9 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// Every [`TRACE_EVERY_TICKS`]-th record of `records`, and the last one.
+    /// The first record of every block of [`TRACE_EVERY_TICKS`] records (and the last record);
+    /// the demand of a block is, per input, its value of largest magnitude in the block, so
+    /// that a figure shows every excursion past the limits that the metrics count.
     pub fn of(records: &[TickRecord]) -> Self {
         let mut t = Self::default();
         let last = records.len().saturating_sub(1);
@@ -34,11 +37,19 @@ impl Trace {
             if k % TRACE_EVERY_TICKS != 0 && k != last {
                 continue;
             }
+            let block = &records[k..(k + TRACE_EVERY_TICKS).min(records.len())];
+            let peak = |i: usize| {
+                block
+                    .iter()
+                    .map(|b| b.demand_rad[i])
+                    .fold(0.0_f64, |m, u| if u.abs() > m.abs() { u } else { m })
+                    .to_degrees()
+            };
             t.t_s.push(r.sim_time_s);
             t.reference_ftps.push(r.reference_ftps);
             t.true_ftps
                 .push([r.true_state[0], r.true_state[1], r.true_state[2]]);
-            t.demand_deg.push(r.demand_rad.map(f64::to_degrees));
+            t.demand_deg.push([peak(0), peak(1), peak(2), peak(3)]);
             t.position_world_ft.push(r.position_world_ft);
             t.target_world_ft.push(r.target_world_ft);
         }

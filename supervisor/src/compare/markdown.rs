@@ -1,0 +1,114 @@
+//! `report.md`: the verdict table, the position error of the world-frame helix, the metrics'
+//! definitions and the figures, a page that opens on its own next to its `figures/`.
+
+use super::Report;
+use super::table::{num, spread};
+use crate::findings::Stage;
+use crate::findings::judge::FindingRow;
+use std::fmt::Write as _;
+
+/// The claimed design's numbers of a finding: "u 25.8 [15.1, 36.5] %; v …".
+fn claimed(f: &FindingRow) -> String {
+    f.quantities
+        .iter()
+        .filter_map(|q| {
+            let d = q.designs.iter().find(|d| d.design == f.design)?;
+            Some(format!(
+                "{} {} {}",
+                q.label,
+                spread(d.spread.as_ref()),
+                q.unit
+            ))
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The verdict table in Markdown: one row per finding.
+pub fn verdict_table(r: &Report) -> String {
+    let mut out = String::from(
+        "| # | the paper (where) | test on one seed | measured (mean [95 % interval]) | holds on | verdict | reason found where it disagrees |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for (i, f) in r.findings.iter().enumerate() {
+        let holds = match f.fraction {
+            Some(x) => format!("{}/{} ({x:.2})", f.seeds_holding, f.seeds_judged),
+            None => "-".to_owned(),
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} ({}) | {} | {} | {} | **{}** | {} |",
+            i + 1,
+            f.claim,
+            f.source,
+            f.test,
+            claimed(f),
+            holds,
+            f.verdict.word(),
+            f.reason.as_deref().unwrap_or("")
+        );
+    }
+    out
+}
+
+/// The world-frame helix's position error per design, in Markdown.
+pub fn position_table(r: &Report) -> String {
+    let mut out = String::from(
+        "| design | rms horizontal [ft] | final horizontal [ft] | rms error u / v / w [ft/s] |\n|---|---|---|---|\n",
+    );
+    for d in r.designs.iter().filter(|d| d.stage == Stage::HelixWorld) {
+        let rms: Vec<String> = d
+            .rms_error_ftps
+            .iter()
+            .map(|s| s.as_ref().map_or("-".into(), |s| num(s.mean)))
+            .collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} |",
+            d.controller.name(),
+            spread(d.position_rms_horizontal_ft.as_ref()),
+            spread(d.position_final_horizontal_ft.as_ref()),
+            rms.join(" / ")
+        );
+    }
+    out
+}
+
+/// The whole page; `figures` are the PNG files' names relative to the page.
+pub fn page(r: &Report, figures: &[String], command: &str) -> String {
+    let fl = &r.flights;
+    let mut out = String::new();
+    let _ = writeln!(out, "# helirig compare: the paper's findings, measured\n");
+    let _ = writeln!(out, "Paper: {}.\n", r.paper);
+    let _ = writeln!(
+        out,
+        "Made by `{command}`: every design flown on `{}` ({} s) and `{}` ({} s) with \
+         body-frame velocity references (the paper's runs), and on the helix once more as a \
+         world-frame target with guidance; model `{}`, noise {}, seeds {:?}, engine `{}`. \
+         A verdict is *agree* when the test holds on more than half of the seeds.\n",
+        fl.steps_scenario,
+        fl.steps_duration_s,
+        fl.helix_scenario,
+        fl.helix_duration_s,
+        fl.model,
+        if fl.noise { "on" } else { "off" },
+        fl.seeds,
+        fl.engine
+    );
+    let _ = writeln!(out, "## Verdicts: {} of {} agree\n", r.agree, r.judged);
+    out.push_str(&verdict_table(r));
+    let _ = writeln!(out, "\n## The helix as a world-frame target (extra)\n");
+    out.push_str(&position_table(r));
+    let _ = writeln!(out, "\n## Metrics\n");
+    for d in &r.definitions {
+        let _ = writeln!(out, "- `{}`: {}", d.name, d.definition);
+    }
+    let _ = writeln!(
+        out,
+        "\n## Figures (first seed; the spread over all seeds)\n"
+    );
+    for f in figures {
+        let _ = writeln!(out, "![{f}]({f})\n");
+    }
+    out
+}
