@@ -1,10 +1,12 @@
 //! `helirig compare` and `helirig compare merge`: the command line of `supervisor::compare`.
 
+use crate::run_cmd::SinkArgs;
 use crate::{Overrides, UsageError};
 use anyhow::Result;
 use std::io::IsTerminal as _;
 use std::path::PathBuf;
 use supervisor::compare::{self, Campaign, Engine, Report, Shard, shard};
+use supervisor::viz::Sink;
 
 /// Seeds flown when `--seeds` is not given: the 15 runs of one seed take about 5 s with the
 /// rig in lockstep on a 2-core machine (release build), so the default stays under a minute.
@@ -80,6 +82,10 @@ struct FlyArgs {
     /// Write the raw per-run results here (default with --shard: compare-shard-I-of-N.json).
     #[arg(long, value_name = "FILE")]
     results: Option<PathBuf>,
+    /// Stream the first seed's flights of every design into one Rerun recording (none given:
+    /// no recording).
+    #[command(flatten)]
+    sink: SinkArgs,
 }
 
 #[derive(clap::Args)]
@@ -127,11 +133,19 @@ fn fly(args: &FlyArgs, output: &OutputArgs) -> Result<()> {
             eprint!("\rcompare: {done}/{total} runs");
         }
     };
-    let flown = compare::fly(&campaign, shard, jobs, &exe, &|_| false, &progress)?;
+    let sink = match args.sink.sink("compare") {
+        Sink::Auto { .. } => None,
+        s => Some(s),
+    };
+    let keep = |k: &compare::RunKey| sink.is_some() && k.seed_index == 0;
+    let flown = compare::fly(&campaign, shard, jobs, &exe, &keep, &progress)?;
     if show {
         eprintln!();
     }
     let wall_s = started.elapsed().as_secs_f64();
+    if let Some(sink) = &sink {
+        stream(sink, &campaign, &flown)?;
+    }
     let results: Vec<_> = flown.into_iter().map(|f| f.result).collect();
     let timing = format!(
         "compare: {} runs in {wall_s:.1} s wall ({jobs} jobs, engine {})",
@@ -194,6 +208,41 @@ fn emit(report: &Report, results: &[compare::RunResult], output: &OutputArgs) ->
         println!("{}", serde_json::to_string_pretty(report)?);
     } else {
         print!("{}", compare::table::text(report));
+    }
+    Ok(())
+}
+
+/// Streams the first seed's flights of every design into one Rerun recording.
+fn stream(sink: &Sink, campaign: &Campaign, flown: &[compare::engine::Flown]) -> Result<()> {
+    let flights: Vec<_> = flown
+        .iter()
+        .filter_map(|f| {
+            Some(supervisor::viz::designs::DesignFlight {
+                stage: f.result.key.stage,
+                kind: f.result.key.controller,
+                records: f.records.as_deref()?,
+            })
+        })
+        .collect();
+    let info = supervisor::viz::RecordingInfo {
+        model: campaign.steps.model.clone(),
+        model_source: supervisor::Setup::new(&campaign.steps)?.model.source,
+        scenario: format!(
+            "compare {} + {}",
+            campaign.steps.scenario, campaign.helix.scenario
+        ),
+        controller: "every design".to_owned(),
+        seed: campaign.first_seed,
+        run_id: "compare".to_owned(),
+    };
+    let report = supervisor::viz::designs::stream(sink, &info, &flights)?;
+    // On stderr: stdout may be the JSON report.
+    match &report.saved_to {
+        Some(p) => eprintln!("rerun recording: {}", p.display()),
+        None => eprintln!("rerun: streamed to {}", report.target),
+    }
+    if let Some(w) = &report.warning {
+        eprintln!("rerun: {w}");
     }
     Ok(())
 }

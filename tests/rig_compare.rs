@@ -177,3 +177,44 @@ fn the_report_directory_holds_the_json_the_page_and_every_figure() {
         assert!(svg.starts_with("<svg"), "{stem}.svg");
     }
 }
+
+#[test]
+fn compare_saves_every_design_into_one_rerun_recording() {
+    let dir = scratch("compare-rrd");
+    let rrd = dir.join("compare.rrd");
+    let out = common::helirig_rerun(&[
+        "compare",
+        "--engine",
+        "inproc",
+        "--duration",
+        "2",
+        "--seeds",
+        "2",
+        "--json",
+        "--save",
+        rrd.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let _: Value = serde_json::from_slice(&out.stdout).expect("stdout stays JSON");
+    let got = supervisor::viz::inspect::read_rrd(&rrd).expect("a Rerun recording");
+    assert!(got.has_blueprint);
+    use supervisor::viz::paths;
+    for kind in ["lqi", "lqgi", "h2", "hinf", "mixed"] {
+        for stage in ["steps", "helix_body", "helix_world"] {
+            for rest in ["velocity/u", "velocity/w", "control/lon", "control/col"] {
+                let p = paths::design(kind, stage, rest);
+                assert_eq!(
+                    got.temporal_rows.get(&p),
+                    Some(&200),
+                    "{p}: one row per tick"
+                );
+            }
+        }
+        let path = paths::design(kind, "helix_world", "path");
+        assert!(got.static_entities.contains(&path), "{path}");
+    }
+    for stage in ["steps", "helix_body", "helix_world"] {
+        let p = paths::stage_reference(stage, "velocity/v");
+        assert_eq!(got.temporal_rows.get(&p), Some(&200), "{p}");
+    }
+}

@@ -2,6 +2,7 @@
 //! queue without ever waiting (a full queue drops the sample and counts it), and a logging thread
 //! batches the ticks into columns for the viewer or an `.rrd` file. Entity paths: [`paths`].
 
+pub mod designs;
 pub mod inspect;
 pub mod paths;
 mod replay;

@@ -35,6 +35,21 @@ pub const TIMING: [&str; 3] = ["loop_latency_us", "tick_jitter_us", "deadline_mi
 /// The input limit drawn beside each input, degrees.
 pub const INPUT_LIMIT_DEG: f64 = 30.0;
 
+/// The root of the comparison recording's per-design subtrees (`helirig compare --save`).
+pub const DESIGNS: &str = "designs";
+
+/// `designs/{kind}/{stage}/{rest}`: one design's flight of one stage in the comparison
+/// recording (`rest` e.g. `velocity/u`, `control/lon`, `path`).
+pub fn design(kind: &str, stage: &str, rest: &str) -> String {
+    format!("{DESIGNS}/{kind}/{stage}/{rest}")
+}
+
+/// `reference/{stage}/{rest}`: the stage's reference in the comparison recording (the same for
+/// every design).
+pub fn stage_reference(stage: &str, rest: &str) -> String {
+    format!("reference/{stage}/{rest}")
+}
+
 /// `velocity/{axis}/{series}`.
 pub fn velocity(axis: &str, series: &str) -> String {
     format!("velocity/{axis}/{series}")

@@ -132,13 +132,22 @@ fn utc_stamp(unix_s: u64) -> String {
 
 /// Opens the stream for `sink`, with the blueprint attached.
 pub(super) fn open(sink: &Sink, info: &RecordingInfo) -> Result<Opened, VizError> {
+    open_with(sink, info, &style::blueprint)
+}
+
+/// Opens the stream for `sink` with the layout `blueprint` makes (the comparison has its own).
+pub(super) fn open_with(
+    sink: &Sink,
+    info: &RecordingInfo,
+    blueprint: &dyn Fn() -> rerun::blueprint::Blueprint,
+) -> Result<Opened, VizError> {
     let builder = || {
         RecordingStreamBuilder::new("helirig")
             .recording_name(format!(
                 "{} {} seed {} ({})",
                 info.scenario, info.controller, info.seed, info.run_id
             ))
-            .with_blueprint(style::blueprint())
+            .with_blueprint(blueprint())
     };
     let fail = |target: &str, e: RecordingStreamError| VizError::Rerun {
         target: target.to_owned(),
