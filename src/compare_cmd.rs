@@ -8,8 +8,9 @@ use std::path::PathBuf;
 use supervisor::compare::{self, Campaign, Engine, Report, Shard, shard};
 use supervisor::viz::Sink;
 
-/// Seeds flown when `--seeds` is not given: the 15 runs of one seed take about 5 s with the
-/// rig in lockstep on a 2-core machine (release build), so the default stays under a minute.
+/// Seeds flown when `--seeds` is not given: the 15 runs of one seed take about 11 s with the
+/// rig in lockstep on the 2-core development VM (release build, 2 jobs; 4 seeds: 46 s), so the
+/// default stays under a minute.
 pub(crate) const DEFAULT_SEEDS: u64 = 4;
 
 #[derive(clap::Args)]

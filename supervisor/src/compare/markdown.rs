@@ -7,21 +7,34 @@ use crate::findings::Stage;
 use crate::findings::judge::FindingRow;
 use std::fmt::Write as _;
 
-/// The claimed design's numbers of a finding: "u 25.8 [15.1, 36.5] %; v …".
+/// A table cell: `|` escaped.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+/// The claimed design's numbers of a finding, then those it is compared with:
+/// "hinf: u 0.098 [0.035, 0.160] ft/s; w …; vs h2: u …".
 fn claimed(f: &FindingRow) -> String {
-    f.quantities
-        .iter()
-        .filter_map(|q| {
-            let d = q.designs.iter().find(|d| d.design == f.design)?;
-            Some(format!(
-                "{} {} {}",
-                q.label,
-                spread(d.spread.as_ref()),
-                q.unit
-            ))
+    std::iter::once(f.design)
+        .chain(f.versus.iter().copied())
+        .map(|design| {
+            let values: Vec<String> = f
+                .quantities
+                .iter()
+                .filter_map(|q| {
+                    let d = q.designs.iter().find(|d| d.design == design)?;
+                    Some(format!(
+                        "{} {} {}",
+                        q.label,
+                        spread(d.spread.as_ref()),
+                        q.unit
+                    ))
+                })
+                .collect();
+            format!("{}: {}", design.name(), values.join("; "))
         })
         .collect::<Vec<_>>()
-        .join("; ")
+        .join("; vs ")
 }
 
 /// The verdict table in Markdown: one row per finding.
@@ -39,13 +52,13 @@ pub fn verdict_table(r: &Report) -> String {
             out,
             "| {} | {} ({}) | {} | {} | {} | **{}** | {} |",
             i + 1,
-            f.claim,
+            cell(&f.claim),
             f.source,
-            f.test,
-            claimed(f),
+            cell(&f.test),
+            cell(&claimed(f)),
             holds,
             f.verdict.word(),
-            f.reason.as_deref().unwrap_or("")
+            cell(f.reason.as_deref().unwrap_or(""))
         );
     }
     out

@@ -60,6 +60,8 @@ pub struct FindingRow {
     pub id: String,
     /// The design the claim is about.
     pub design: Kind,
+    /// The designs its test compares it with.
+    pub versus: Vec<Kind>,
     /// The paper's claim.
     pub claim: String,
     /// Where the paper makes it.
@@ -116,6 +118,7 @@ fn row(f: &Finding, seeds: &[SeedFlights]) -> FindingRow {
     FindingRow {
         id: f.id.to_owned(),
         design: f.design,
+        versus: f.versus.to_vec(),
         claim: f.claim.to_owned(),
         source: f.source.to_owned(),
         metric: f.metric.to_owned(),
