@@ -4,6 +4,7 @@ use core::fmt;
 use core::str::FromStr;
 
 use iceoryx2::config::Config;
+use iceoryx2::node::NodeCleanupFailure;
 use iceoryx2::prelude::{CallbackProgression, FileName, Node, NodeState, SemanticString, Service};
 
 use crate::error::WireError;
@@ -153,13 +154,22 @@ impl RunConfig {
     /// Removes the stale resources of every dead node of this run (iceoryx2 dead-node cleanup).
     /// Returns how many dead nodes were cleaned up.
     pub fn cleanup_dead_nodes(&self) -> Result<usize, WireError> {
+        Ok(self.clean_dead()?.0)
+    }
+
+    /// Cleans every dead node; returns (cleaned now, found already cleaned by another process).
+    /// A node on its way out can clean itself at the moment another process tries: iceoryx2
+    /// then says `ResourcesAlreadyCleanedUp`, yet the node may still list as dead — that is
+    /// not a failure, and not a node left in the domain.
+    fn clean_dead(&self) -> Result<(usize, usize), WireError> {
         let config = self.iceoryx2_config()?;
-        let mut removed = 0;
+        let (mut removed, mut already) = (0, 0);
         let mut failures = Vec::new();
         Node::<Transport>::list(&config, |state| {
             if let NodeState::Dead(view) = state {
                 match view.try_remove_stale_resources() {
                     Ok(()) => removed += 1,
+                    Err(NodeCleanupFailure::ResourcesAlreadyCleanedUp) => already += 1,
                     Err(e) => failures.push(format!("{e:?}")),
                 }
             }
@@ -169,7 +179,7 @@ impl RunConfig {
             reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
         })?;
         if failures.is_empty() {
-            Ok(removed)
+            Ok((removed, already))
         } else {
             Err(WireError::Housekeeping {
                 reason: format!(
@@ -192,9 +202,9 @@ impl RunConfig {
 
     /// [`RunConfig::close_domain`], saying what it found.
     pub fn close_domain_state(&self) -> Result<DomainState, WireError> {
-        self.cleanup_dead_nodes()?;
+        let (_, already_cleaned) = self.clean_dead()?;
         let census = self.node_census()?;
-        if census.alive + census.dead + census.other > 0 {
+        if census.alive + census.other > 0 || census.dead > already_cleaned {
             return Ok(DomainState::NodesLeft(census));
         }
         let config = self.iceoryx2_config()?;

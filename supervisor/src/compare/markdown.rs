@@ -2,8 +2,7 @@
 //! definitions and the figures, a page that opens on its own next to its `figures/`.
 
 use super::Report;
-use super::table::{num, spread};
-use crate::findings::Stage;
+use super::table::spread;
 use crate::findings::judge::FindingRow;
 use std::fmt::Write as _;
 
@@ -69,20 +68,8 @@ pub fn position_table(r: &Report) -> String {
     let mut out = String::from(
         "| design | rms horizontal [ft] | final horizontal [ft] | rms error u / v / w [ft/s] |\n|---|---|---|---|\n",
     );
-    for d in r.designs.iter().filter(|d| d.stage == Stage::HelixWorld) {
-        let rms: Vec<String> = d
-            .rms_error_ftps
-            .iter()
-            .map(|s| s.as_ref().map_or("-".into(), |s| num(s.mean)))
-            .collect();
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} |",
-            d.controller.name(),
-            spread(d.position_rms_horizontal_ft.as_ref()),
-            spread(d.position_final_horizontal_ft.as_ref()),
-            rms.join(" / ")
-        );
+    for [design, rms_h, final_h, rms] in super::table::position_rows(r) {
+        let _ = writeln!(out, "| {design} | {rms_h} | {final_h} | {rms} |");
     }
     out
 }

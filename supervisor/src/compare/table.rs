@@ -115,20 +115,30 @@ pub fn text(r: &Report) -> String {
         out,
         "controller  rms horizontal ft         final horizontal ft       rms error u / v / w ft/s"
     );
-    for d in r.designs.iter().filter(|d| d.stage == Stage::HelixWorld) {
-        let rms: Vec<String> = d
-            .rms_error_ftps
-            .iter()
-            .map(|s| s.as_ref().map_or("-".into(), |s| num(s.mean)))
-            .collect();
-        let _ = writeln!(
-            out,
-            "{:<10}  {:<24}  {:<24}  {}",
-            d.controller.name(),
-            spread(d.position_rms_horizontal_ft.as_ref()),
-            spread(d.position_final_horizontal_ft.as_ref()),
-            rms.join(" / ")
-        );
+    for [design, rms_h, final_h, rms] in position_rows(r) {
+        let _ = writeln!(out, "{design:<10}  {rms_h:<24}  {final_h:<24}  {rms}");
     }
     out
+}
+
+/// The world-frame helix per design, as text cells: design, rms and final horizontal position
+/// error (spreads), rms velocity error u / v / w (means). The text and markdown tables both
+/// print these.
+pub fn position_rows(r: &Report) -> impl Iterator<Item = [String; 4]> + '_ {
+    r.designs
+        .iter()
+        .filter(|d| d.stage == Stage::HelixWorld)
+        .map(|d| {
+            let rms: Vec<String> = d
+                .rms_error_ftps
+                .iter()
+                .map(|s| s.as_ref().map_or("-".into(), |s| num(s.mean)))
+                .collect();
+            [
+                d.controller.name().to_owned(),
+                spread(d.position_rms_horizontal_ft.as_ref()),
+                spread(d.position_final_horizontal_ft.as_ref()),
+                rms.join(" / "),
+            ]
+        })
 }
