@@ -100,14 +100,17 @@ fn no_child_carries_the_run_token_on_its_command_line() {
     assert_eq!(seen, 3, "plant, estimator, controller among {kids:?}");
     rig.kill().expect("stop");
     rig.wait().expect("reaped");
-    let said = clean_until_settled(&registry);
+    let said = clean_until_settled(&registry, &[&files.run_id]);
     let left = iceoryx2_files_of(&files.run_id);
     assert!(left.is_empty(), "{left:?}\n{said}");
 }
 
 /// Runs `helirig clean` until no run of a dead supervisor is pending (its nodes exit within
-/// about 50 ms of seeing their parent gone), and returns the last output.
-fn clean_until_settled(registry: &Path) -> String {
+/// about 50 ms of seeing their parent gone) and no iceoryx2 file of `run_ids` is left, or 25 s
+/// have passed, and returns the last output. A file no registry entry accounts for any more (a
+/// node directory whose creator was killed after the run's entry went) is only removed once it
+/// is older than the sweep's 10 s, hence the budget.
+fn clean_until_settled(registry: &Path, run_ids: &[&str]) -> String {
     let started = Instant::now();
     loop {
         let out = helirig_command(&["clean"])
@@ -116,10 +119,12 @@ fn clean_until_settled(registry: &Path) -> String {
             .expect("clean runs");
         assert!(out.status.success(), "{}", text(&out));
         let said = String::from_utf8_lossy(&out.stdout).into_owned();
-        if !said.contains("left run") || started.elapsed() > Duration::from_secs(20) {
+        let settled =
+            !said.contains("left run") && run_ids.iter().all(|id| iceoryx2_files_of(id).is_empty());
+        if settled || started.elapsed() > Duration::from_secs(25) {
             return said;
         }
-        std::thread::sleep(Duration::from_millis(100));
+        std::thread::sleep(Duration::from_millis(200));
     }
 }
 
@@ -183,7 +188,11 @@ fn an_aborted_supervisor_and_one_killed_before_registering_leave_nothing() {
 
     // Its nodes may have closed the domain themselves on their way out (the last one out
     // does); whatever is left, `clean` removes.
-    let said = clean_until_settled(&registry);
+    let ids: Vec<&str> = std::iter::once(&aborted.run_id)
+        .chain(&early)
+        .map(String::as_str)
+        .collect();
+    let said = clean_until_settled(&registry, &ids);
     for id in std::iter::once(&aborted.run_id).chain(&early) {
         let left = iceoryx2_files_of(id);
         assert!(left.is_empty(), "run {id} left {left:?}\n{said}");
@@ -218,7 +227,7 @@ fn the_registry_and_the_runs_files_are_the_owners_alone() {
     }
     rig.kill().expect("stop");
     rig.wait().expect("reaped");
-    clean_until_settled(&registry);
+    clean_until_settled(&registry, &[&files.run_id]);
 }
 
 #[test]

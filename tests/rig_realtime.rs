@@ -138,7 +138,7 @@ fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
         "its registry entry stays"
     );
 
-    // The next run (any run with the same registry) closes the dead run's domain first.
+    // The next run (any run with the same registry) closes the dead run's domain after its own.
     let next = RunFiles::new(&dir, "after-sigkill");
     let out = helirig_command(&next.run_args(&["--lockstep", "--duration", "0.5"]))
         .env("HELIRIG_RUN_DIR", &registry)

@@ -114,9 +114,6 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         Some(_) => "external".to_owned(),
         None => c.kind.name().to_owned(),
     });
-    for id in crate::registry::lookup().cleaned {
-        eprintln!("helirig: removed what the dead supervisor of run {id} left in iceoryx2");
-    }
     let run = wire::RunConfig::new(match &req.run_id {
         Some(id) => RunId::new(id).map_err(rig::RigError::from)?,
         None => RunId::generate(),
@@ -193,6 +190,13 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
             path: path.clone(),
             source,
         })?;
+    }
+    // What dead supervisors left is cleaned after this run, not before it: a process killed
+    // while it cleans another run's nodes leaves that run half-cleaned (iceoryx2 creates a
+    // node in that run's domain to wake its listeners), and a starting rig is the process most
+    // often killed (a user's Ctrl-\, a test, a launcher timing out).
+    for id in crate::registry::lookup().cleaned {
+        eprintln!("helirig: removed what the dead supervisor of run {id} left in iceoryx2");
     }
     Ok(RunReport {
         summary,

@@ -217,8 +217,8 @@ pub fn lookup() -> Lookup {
             Ok(wire::DomainState::NodesLeft(c)) => found.pending.push((
                 id,
                 format!(
-                    "{} node(s) alive, {} dead, {} being created or inaccessible",
-                    c.alive, c.dead, c.other
+                    "{} node(s) alive, {} dead, {} being created or inaccessible, {} orphaned",
+                    c.alive, c.dead, c.other, c.orphaned
                 ),
             )),
             Err(e) => found.pending.push((id, e.to_string())),

@@ -2,12 +2,14 @@
 
 use core::fmt;
 use core::str::FromStr;
+use std::collections::BTreeSet;
 
 use iceoryx2::config::Config;
-use iceoryx2::node::NodeCleanupFailure;
+use iceoryx2::node::{NodeCleanupFailure, NodeView};
 use iceoryx2::prelude::{CallbackProgression, FileName, Node, NodeState, SemanticString, Service};
 
 use crate::error::WireError;
+use crate::orphans;
 use crate::ports::Transport;
 
 /// Maximum length of a run id, characters.
@@ -133,11 +135,14 @@ impl RunConfig {
         Ok(config)
     }
 
-    /// Counts the nodes of this run that are alive, dead (stale) or inaccessible.
+    /// Counts the nodes of this run that are alive, dead (stale), in creation or inaccessible,
+    /// and the orphaned node directories (see [`crate::orphans`]).
     pub fn node_census(&self) -> Result<NodeCensus, WireError> {
         let config = self.iceoryx2_config()?;
         let mut census = NodeCensus::default();
+        let mut listed = BTreeSet::new();
         Node::<Transport>::list(&config, |state| {
+            listed.insert(state.node_id().value());
             match state {
                 NodeState::Alive(_) => census.alive += 1,
                 NodeState::Dead(_) => census.dead += 1,
@@ -148,7 +153,36 @@ impl RunConfig {
         .map_err(|e| WireError::Housekeeping {
             reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
         })?;
+        for node in orphans::unlisted(&config, &listed) {
+            if node.in_creation() {
+                census.other += 1;
+            } else {
+                census.orphaned += 1;
+            }
+        }
         Ok(census)
+    }
+
+    /// Removes the node directories of this run whose process died before iceoryx2 created
+    /// their monitor (see [`crate::orphans`]); returns how many.
+    fn remove_orphans(&self) -> Result<usize, WireError> {
+        let config = self.iceoryx2_config()?;
+        let mut listed = BTreeSet::new();
+        Node::<Transport>::list(&config, |state| {
+            listed.insert(state.node_id().value());
+            CallbackProgression::Continue
+        })
+        .map_err(|e| WireError::Housekeeping {
+            reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
+        })?;
+        let mut removed = 0;
+        for node in orphans::unlisted(&config, &listed) {
+            if !node.in_creation() {
+                orphans::remove(&config, &node.node_id)?;
+                removed += 1;
+            }
+        }
+        Ok(removed)
     }
 
     /// Removes the stale resources of every dead node of this run (iceoryx2 dead-node cleanup).
@@ -165,8 +199,13 @@ impl RunConfig {
         let config = self.iceoryx2_config()?;
         let (mut removed, mut already) = (0, 0);
         let mut failures = Vec::new();
+        let mut without_details: Vec<String> = Vec::new();
         Node::<Transport>::list(&config, |state| {
             if let NodeState::Dead(view) = state {
+                if view.details().is_none() {
+                    without_details.push(view.id().value().to_string());
+                    return CallbackProgression::Continue;
+                }
                 match view.try_remove_stale_resources() {
                     Ok(()) => removed += 1,
                     Err(NodeCleanupFailure::ResourcesAlreadyCleanedUp) => already += 1,
@@ -178,6 +217,13 @@ impl RunConfig {
         .map_err(|e| WireError::Housekeeping {
             reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
         })?;
+        for node_id in without_details {
+            match orphans::remove_dead_without_details(&config, &node_id) {
+                Ok(true) => removed += 1,
+                Ok(false) => {}
+                Err(e) => failures.push(e.to_string()),
+            }
+        }
         if failures.is_empty() {
             Ok((removed, already))
         } else {
@@ -202,12 +248,14 @@ impl RunConfig {
 
     /// [`RunConfig::close_domain`], saying what it found.
     pub fn close_domain_state(&self) -> Result<DomainState, WireError> {
-        let (_, already_cleaned) = self.clean_dead()?;
+        let (dead_removed, already_cleaned) = self.clean_dead()?;
+        let orphans_removed = self.remove_orphans()?;
         let census = self.node_census()?;
-        if census.alive + census.other > 0 || census.dead > already_cleaned {
+        if census.alive + census.other + census.orphaned > 0 || census.dead > already_cleaned {
             return Ok(DomainState::NodesLeft(census));
         }
         let config = self.iceoryx2_config()?;
+        let services_removed = orphans::remove_unfinished_services(&config)?;
         // SAFETY: iceoryx2 requires that no process uses this domain. The domain is this run's
         // own prefix; this is called by its supervisor after reaping every node process it
         // started, or by a later helirig process after that supervisor is gone (its registry
@@ -222,11 +270,13 @@ impl RunConfig {
                 self.run_id
             ),
         })?;
-        Ok(if removed {
-            DomainState::Removed
-        } else {
-            DomainState::Gone
-        })
+        Ok(
+            if removed || orphans_removed + dead_removed + services_removed > 0 {
+                DomainState::Removed
+            } else {
+                DomainState::Gone
+            },
+        )
     }
 
     /// Names of all services that currently exist in this run (empty after a clean shutdown).
@@ -258,10 +308,22 @@ impl FromStr for RunConfig {
     }
 }
 
+/// Where iceoryx2 keeps the node directories of every domain (its default root path; the
+/// domains differ by file prefix only).
+pub fn node_dir() -> std::path::PathBuf {
+    std::path::PathBuf::from(Config::default().global.node_dir().as_str())
+}
+
+/// Where iceoryx2 keeps the services' static configs of every domain (as [`node_dir`]).
+pub fn service_dir() -> std::path::PathBuf {
+    std::path::PathBuf::from(Config::default().global.service_dir().as_str())
+}
+
 /// What [`RunConfig::close_domain_state`] found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DomainState {
-    /// No node was left and the domain segment was removed now.
+    /// No node is left, and something was removed now: dead nodes, orphaned node files,
+    /// unfinished service configs or the domain segment.
     Removed,
     /// No node was left and there was no domain segment (already closed).
     Gone,
@@ -277,6 +339,10 @@ pub struct NodeCensus {
     pub alive: usize,
     /// Nodes whose process died without cleaning up (stale resources).
     pub dead: usize,
-    /// Nodes that could not be inspected (permissions, or in creation/destruction).
+    /// Nodes that could not be inspected (permissions), or in creation: details written by a
+    /// live process, no monitor yet.
     pub other: usize,
+    /// Node directories whose process died before iceoryx2 created their monitor; no
+    /// dead-node cleanup sees them ([`crate::orphans`]).
+    pub orphaned: usize,
 }
