@@ -11,10 +11,13 @@
 
 use std::process::ExitCode;
 use std::time::Duration;
-use wire::ports::{NODE_SUBSCRIBER_BUFFER, notify, receive_next, send};
+use wire::ports::{
+    NODE_SUBSCRIBER_BUFFER, SamplePublisher, SampleSubscriber, WakeNotifier, notify, receive_next,
+    send,
+};
 use wire::{
-    Command, Control, ControlKind, Endpoint, N_INPUTS, Role, RunConfig, SampleHeader, Tick, Topic,
-    Truth,
+    Command, Control, ControlKind, Endpoint, N_INPUTS, NodeTask, Pass, Role, RunConfig,
+    SampleHeader, Tick, Topic, Truth, WireError,
 };
 
 /// The plant's input limit, rad (±30°).
@@ -98,11 +101,80 @@ impl Law {
     }
 }
 
+/// The example's ports and state, run by `wire::run_task` like helirig's own nodes.
+struct LqiTask<'a> {
+    args: &'a Args,
+    law: Law,
+    schedule: wire::TickSchedule,
+    reference: Option<Tick>,
+    truth: Option<Truth>,
+    last: Option<u64>,
+    ticks: SampleSubscriber<Tick>,
+    truths: SampleSubscriber<Truth>,
+    controls: SampleSubscriber<Control>,
+    commands: SamplePublisher<Command>,
+    wake_plant: WakeNotifier,
+    wake_supervisor: WakeNotifier,
+}
+
+impl NodeTask for LqiTask<'_> {
+    type Report = ();
+
+    // In real time the next tick's time is known: sleep until shortly before it, then poll
+    // (a cold wake from a blocking wait costs over 100 µs on a small machine).
+    fn next_due_ns(&self) -> Option<u64> {
+        self.schedule.next_due_ns()
+    }
+
+    fn pass(&mut self) -> Result<Pass, WireError> {
+        let (id, token) = (self.args.id, self.args.token);
+        let mut stop = false;
+        while let Some(c) = receive_next(&self.controls)? {
+            let mine = c.controller_id == id || c.controller_id == 0;
+            stop |= mine && c.header.run_token == token && c.kind() == Some(ControlKind::Stop);
+        }
+        while let Some(t) = receive_next(&self.ticks)? {
+            if t.header.run_token == token && t.is_finite() {
+                stop |= t.is_stop();
+                self.schedule.observe(&t);
+                self.reference = Some(t);
+            }
+        }
+        while let Some(x) = receive_next(&self.truths)? {
+            if x.header.run_token == token && x.is_finite() {
+                self.truth = Some(x);
+            }
+        }
+        if stop {
+            return Ok(Pass::Stop);
+        }
+        // Command k once Tick k and Truth k are both in.
+        let (Some(t), Some(x)) = (self.reference, self.truth) else {
+            return Ok(Pass::Idle);
+        };
+        let k = t.header.tick;
+        if x.header.tick != k || self.last.is_some_and(|l| l >= k) {
+            return Ok(Pass::Idle);
+        }
+        let e: Vec<f64> = t.reference_body_ftps.iter().chain(x.x()).copied().collect();
+        let (u, demand) = self.law.step(&e);
+        let mut c = Command::new(SampleHeader::new(k, t.header.sim_time_s, token), id, u);
+        c.demand_rad = demand;
+        send(&self.commands, c)?;
+        notify(&self.wake_plant, Topic::Command)?;
+        notify(&self.wake_supervisor, Topic::Command)?;
+        self.last = Some(k);
+        Ok(Pass::Progress)
+    }
+
+    fn report(&self) {}
+}
+
 fn fly(args: &Args) -> Result<(), String> {
     let text = std::fs::read_to_string(&args.gains).map_err(|e| format!("{}: {e}", args.gains))?;
     let design: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
     let ac = matrix(&design, "ac")?;
-    let mut law = Law {
+    let law = Law {
         x: vec![0.0; ac.len()],
         ac,
         bc: matrix(&design, "bc")?,
@@ -113,79 +185,26 @@ fn fly(args: &Args) -> Result<(), String> {
     let name = format!("controller-{}", args.id);
     let ep =
         Endpoint::open(&run, Role::Controller, &name, Duration::ZERO).map_err(|e| e.to_string())?;
-    let err = |e: wire::WireError| e.to_string();
-    let ticks = ep.subscriber::<Tick>(NODE_SUBSCRIBER_BUFFER).map_err(err)?;
-    let truths = ep
-        .subscriber::<Truth>(NODE_SUBSCRIBER_BUFFER)
-        .map_err(err)?;
-    let controls = ep
-        .subscriber::<Control>(NODE_SUBSCRIBER_BUFFER)
-        .map_err(err)?;
-    let commands = ep.publisher::<Command>().map_err(err)?;
-    let wake_plant = ep.wake_notifier(Role::Plant).map_err(err)?;
-    let wake_supervisor = ep.wake_notifier(Role::Supervisor).map_err(err)?;
-    ep.announce_ready().map_err(err)?;
-    let mut reference: Option<Tick> = None;
-    let mut truth: Option<Truth> = None;
-    let mut last: Option<u64> = None;
-    // In real time the next tick's time is known: sleep until shortly before it, then poll
-    // (a cold wake from a blocking wait costs over 100 µs on a small machine).
-    let mut schedule = wire::TickSchedule::default();
-    loop {
-        let mut stop = false;
-        ep.wait_expecting(
-            Duration::from_millis(50),
-            schedule.next_due_ns(),
-            || -> Result<bool, wire::WireError> {
-                while let Some(c) = receive_next(&controls)? {
-                    let mine = c.controller_id == args.id || c.controller_id == 0;
-                    stop |= mine
-                        && c.header.run_token == args.token
-                        && c.kind() == Some(ControlKind::Stop);
-                }
-                while let Some(t) = receive_next(&ticks)? {
-                    if t.header.run_token == args.token && t.is_finite() {
-                        stop |= t.is_stop();
-                        schedule.observe(&t);
-                        reference = Some(t);
-                    }
-                }
-                while let Some(x) = receive_next(&truths)? {
-                    if x.header.run_token == args.token && x.is_finite() {
-                        truth = Some(x);
-                    }
-                }
-                if stop {
-                    return Ok(true);
-                }
-                // Command k once Tick k and Truth k are both in.
-                let (Some(t), Some(x)) = (reference, truth) else {
-                    return Ok(false);
-                };
-                let k = t.header.tick;
-                if x.header.tick != k || last.is_some_and(|l| l >= k) {
-                    return Ok(false);
-                }
-                let e: Vec<f64> = t.reference_body_ftps.iter().chain(x.x()).copied().collect();
-                let (u, demand) = law.step(&e);
-                let mut c = Command::new(
-                    SampleHeader::new(k, t.header.sim_time_s, args.token),
-                    args.id,
-                    u,
-                );
-                c.demand_rad = demand;
-                send(&commands, c)?;
-                notify(&wake_plant, Topic::Command)?;
-                notify(&wake_supervisor, Topic::Command)?;
-                last = Some(k);
-                Ok(true)
-            },
-        )
-        .map_err(err)?;
-        if stop || ep.exit_reason().is_some() {
-            return Ok(());
-        }
-    }
+    let open = || -> Result<LqiTask<'_>, WireError> {
+        Ok(LqiTask {
+            args,
+            law,
+            schedule: wire::TickSchedule::default(),
+            reference: None,
+            truth: None,
+            last: None,
+            ticks: ep.subscriber::<Tick>(NODE_SUBSCRIBER_BUFFER)?,
+            truths: ep.subscriber::<Truth>(NODE_SUBSCRIBER_BUFFER)?,
+            controls: ep.subscriber::<Control>(NODE_SUBSCRIBER_BUFFER)?,
+            commands: ep.publisher::<Command>()?,
+            wake_plant: ep.wake_notifier(Role::Plant)?,
+            wake_supervisor: ep.wake_notifier(Role::Supervisor)?,
+        })
+    };
+    let mut task = open().map_err(|e| e.to_string())?;
+    ep.announce_ready().map_err(|e| e.to_string())?;
+    wire::run_task(&ep, &mut task).map_err(|e| e.to_string())?;
+    Ok(())
 }
 
 fn main() -> ExitCode {

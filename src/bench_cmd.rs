@@ -19,9 +19,9 @@ enum SchedulingArg {
 pub(crate) struct BenchArgs {
     #[command(flatten)]
     flight: FlightArgs,
-    /// The controller of the loop runs: lqi, lqgi, h2, hinf, mixed.
-    #[arg(long, value_name = "KIND", default_value = "lqgi")]
-    controller: String,
+    /// The controller of the loop runs.
+    #[arg(long, value_enum, default_value = "lqgi")]
+    controller: crate::KindArg,
     /// Simulated seconds of the in-process and the lockstep loop.
     #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = crate::positive_seconds)]
     lockstep_s: f64,
@@ -47,7 +47,7 @@ pub(crate) struct BenchArgs {
 
 pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
     let mut config = args.flight.config()?;
-    config.controller.kind = crate::parse_kind(&args.controller)?;
+    config.controller.kind = args.controller.into();
     crate::realtime_args::set_priority(&mut config, args.rt_priority)?;
     let base = supervisor::launch::RunRequest::unattended(config, std::env::current_exe()?);
     let plan = BenchPlan {

@@ -89,8 +89,55 @@ struct Overrides {
     #[arg(long, value_name = "S", value_parser = positive_seconds)]
     duration: Option<f64>,
     /// Inject process and measurement noise (on) or fly noise-free (off).
-    #[arg(long, value_name = "on|off", value_parser = ["on", "off"])]
-    noise: Option<String>,
+    #[arg(long, value_enum)]
+    noise: Option<Switch>,
+}
+
+/// `--noise`: on or off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Switch {
+    /// Enabled.
+    On,
+    /// Disabled.
+    Off,
+}
+
+/// A built-in controller design on the command line (the names of [`controller::Kind`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum KindArg {
+    /// Discrete LQI on the true state.
+    Lqi,
+    /// LQI gain on the Kalman estimate.
+    Lqgi,
+    /// H2-optimal output feedback.
+    H2,
+    /// H∞ output feedback.
+    Hinf,
+    /// Mixed H2/H∞.
+    Mixed,
+}
+
+impl From<KindArg> for controller::Kind {
+    fn from(k: KindArg) -> Self {
+        match k {
+            KindArg::Lqi => controller::Kind::Lqi,
+            KindArg::Lqgi => controller::Kind::Lqgi,
+            KindArg::H2 => controller::Kind::H2,
+            KindArg::Hinf => controller::Kind::Hinf,
+            KindArg::Mixed => controller::Kind::Mixed,
+        }
+    }
+}
+
+/// `helirig node ROLE`: which node process to be.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum RoleArg {
+    /// The simulated R-50.
+    Plant,
+    /// The Kalman estimator.
+    Estimator,
+    /// A tracking controller (`--kind`).
+    Controller,
 }
 
 impl Overrides {
@@ -107,8 +154,8 @@ impl Overrides {
         if let Some(d) = self.duration {
             config.duration_s = d;
         }
-        if let Some(n) = &self.noise {
-            config.noise.enabled = n == "on";
+        if let Some(n) = self.noise {
+            config.noise.enabled = n == Switch::On;
         }
         Ok(config)
     }
@@ -179,9 +226,9 @@ struct ReplayArgs {
 
 #[derive(clap::Args)]
 struct NodeArgs {
-    /// plant, estimator or controller.
-    #[arg(value_parser = ["plant", "estimator", "controller"])]
-    role: String,
+    /// Which node.
+    #[arg(value_enum)]
+    role: RoleArg,
     /// The run's isolation argument, from the supervisor.
     #[arg(long)]
     run: String,
@@ -192,8 +239,8 @@ struct NodeArgs {
     #[arg(long, default_value_t = 0)]
     spin_us: u64,
     /// Controller kind.
-    #[arg(long)]
-    kind: Option<String>,
+    #[arg(long, value_enum, default_value = "lqi")]
+    kind: KindArg,
     /// Controller wire id.
     #[arg(long, default_value_t = 1)]
     id: u32,
@@ -408,17 +455,14 @@ fn replay(args: &ReplayArgs) -> Result<()> {
 
 fn node(args: &NodeArgs) -> Result<()> {
     use supervisor::launch::NodeRole;
-    let role = match args.role.as_str() {
-        "plant" => NodeRole::Plant,
-        "estimator" => NodeRole::Estimator,
-        _ => {
-            let kind = parse_kind(args.kind.as_deref().unwrap_or("lqi"))?;
-            NodeRole::Controller {
-                kind,
-                id: args.id,
-                bumpless: args.bumpless,
-            }
-        }
+    let role = match args.role {
+        RoleArg::Plant => NodeRole::Plant,
+        RoleArg::Estimator => NodeRole::Estimator,
+        RoleArg::Controller => NodeRole::Controller {
+            kind: args.kind.into(),
+            id: args.id,
+            bumpless: args.bumpless,
+        },
     };
     let run: wire::RunConfig = args.run.parse()?;
     let spin = std::time::Duration::from_micros(args.spin_us);

@@ -1,6 +1,6 @@
 //! `helirig run`: its flags, and from them to a flown, recorded, summarized run.
 
-use crate::{FlightArgs, Interrupted, UsageError, parse_kind};
+use crate::{FlightArgs, Interrupted, UsageError};
 use anyhow::Result;
 
 #[derive(clap::Args)]
@@ -78,11 +78,17 @@ impl SinkArgs {
 pub(crate) fn run(args: &RunArgs) -> Result<()> {
     let mut config = args.flight.config()?;
     if let Some(k) = &args.controller {
-        match supervisor::named::resolve(&config.controllers, k) {
-            Ok(supervisor::named::Target::Named(name, _)) => config.controller.named = Some(name),
-            _ => {
-                config.controller.kind = parse_kind(k)?;
+        let target = supervisor::named::resolve(&config.controllers, k)
+            .map_err(|why| UsageError(format!("--controller: {why}")))?;
+        match target {
+            supervisor::named::Target::Named(name, _) => config.controller.named = Some(name),
+            supervisor::named::Target::Builtin(kind) => {
+                config.controller.kind = kind;
                 config.controller.named = None;
+            }
+            // `resolve` gives a kind or a declared name; a bare command is `swap`'s alone.
+            supervisor::named::Target::Command(_) => {
+                return Err(UsageError(format!("--controller {k:?}: not a controller")).into());
             }
         }
     }

@@ -18,8 +18,10 @@ fn assert_usage_error(args: &[&str], needle: &str) {
 fn bad_flags_are_refused() {
     assert_usage_error(
         &["run", "--controller", "pid"],
-        "unknown controller kind \"pid\"",
+        "--controller: unknown controller \"pid\"; expected one of lqi, lqgi, h2, hinf, mixed",
     );
+    assert_usage_error(&["bench", "--controller", "pid"], "pid");
+    assert_usage_error(&["run", "--fault", "kill:ctrl@1"], "target must be plant");
     assert_usage_error(&["run", "--duration=-1"], "positive number of seconds");
     assert_usage_error(&["run", "--noise", "maybe"], "maybe");
     assert_usage_error(&["run", "--seed", "x"], "--seed");

@@ -47,7 +47,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("kalman_design", |b| {
         b.iter(|| estimator::kalman::design(black_box(&discrete), &noise))
     });
-    if let Ok(gp) = controller::robust_design::plant_of(&input, &w.hinf.plant()) {
+    if let Ok(gp) = controller::h2_hinf::plant_of(&input, &w.hinf.plant()) {
         c.bench_function("hinf_gamma_iteration_16_states", |b| {
             b.iter(|| lti::synth::hinfsyn(black_box(&gp), &w.hinf.gamma_options()))
         });

@@ -3,13 +3,14 @@
 #![deny(unsafe_code)]
 
 pub mod design;
+pub mod h2_hinf;
+pub mod kind;
 #[cfg(feature = "lmi")]
 pub mod lmi;
 pub mod lqi;
 pub mod mixed;
 pub mod node;
 pub mod robust;
-pub mod robust_design;
 pub mod run;
 pub mod runtime;
 

@@ -2,9 +2,9 @@
 //! `min α‖T∞‖² + β‖T₂‖²`): by default over the central H∞ controllers (Riccati, output
 //! feedback); optionally the Khargonekar–Rotea LMI state feedback (cargo feature `lmi`).
 
-use crate::design::{Design, Kind};
-use crate::robust::{self, DesignInput, PlantWeights, default_q, default_r, default_z_noise};
-use crate::robust_design::{accept_output_feedback, default_margin, default_rel_tol, plant_of};
+use crate::h2_hinf::{accept_output_feedback, default_margin, default_rel_tol, plant_of};
+use crate::kind::{Design, Kind};
+use crate::robust::{DesignInput, PlantWeights, default_q, default_r, default_z_noise};
 use lti::LtiError;
 use lti::synth::{GammaOptions, MixedOptions, mixed_h2hinf};
 use serde::{Deserialize, Serialize};
@@ -158,6 +158,7 @@ fn lmi_design(
         expected: "discrete",
     })?;
     let sol = crate::lmi::khargonekar_rotea(&gp, w.alpha, w.beta)?;
+    use crate::robust;
     let form = robust::state_feedback_form(&sol.f, input.discrete.c(), ts);
     let closed_loop_eigenvalues = robust::discrete_loop_eigenvalues(input.discrete, &form)?;
     let (h2, hinf) = robust::state_feedback_norms(&gp, &sol.f)?;
@@ -180,7 +181,6 @@ fn lmi_design(
     _gp: lti::synth::GeneralizedPlant,
     _w: &MixedWeights,
 ) -> Result<Design, LtiError> {
-    let _ = robust::state_feedback_form;
     Err(LtiError::Argument {
         name: "weights.mixed.method",
         value: f64::NAN,

@@ -31,18 +31,6 @@ use lti::{LtiError, StateSpace, c2d, eig};
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-/// Names of the exogenous inputs w, in order.
-pub const W_NAMES: [&str; 13] = [
-    "r_u", "r_v", "r_w", "d_lat", "d_lon", "d_ped", "d_col", "n_u", "n_v", "n_w", "n_zu", "n_zv",
-    "n_zw",
-];
-/// Names of the performance outputs z, in order.
-pub const Z_NAMES: [&str; 10] = [
-    "qz_zu", "qz_zv", "qz_zw", "qy_u", "qy_v", "qy_w", "r_lat", "r_lon", "r_ped", "r_col",
-];
-/// Names of the measured outputs, in order.
-pub const Y_NAMES: [&str; 6] = ["z_u", "z_v", "z_w", "u_meas", "v_meas", "w_meas"];
-
 /// Number of tracked outputs / integrators.
 const P: usize = 3;
 
@@ -229,6 +217,7 @@ pub fn output_feedback_form(k: &StateSpace, ts_s: f64) -> Result<RuntimeForm, Lt
 
 /// The runtime form of a state feedback `u = F [x; z]` on the true state (as LQI's):
 /// `x_c = z`, `e = [r; x]`, `z[k+1] = z + Ts (r − Hx)`, `u = F_z z + F_x x`.
+#[cfg(feature = "lmi")]
 pub fn state_feedback_form(f: &DMatrix<f64>, h: &DMatrix<f64>, ts_s: f64) -> RuntimeForm {
     let n = h.ncols();
     let mut bc = DMatrix::zeros(P, P + n);
@@ -309,6 +298,7 @@ pub fn loop_norms(gp: &GeneralizedPlant, k: &StateSpace) -> Result<(f64, f64), L
 ///
 /// # Errors
 /// As [`loop_norms`].
+#[cfg(feature = "lmi")]
 pub fn state_feedback_norms(
     gp: &GeneralizedPlant,
     f: &DMatrix<f64>,

@@ -19,7 +19,7 @@ fn lmi_bound_no_worse_than_riccati_state_feedback() -> Result<(), LtiError> {
         process_sigma: 9e-4,
         measurement_sigma_ftps: [1.0; 3],
     };
-    let gp = controller::robust_design::plant_of(&input, &Default::default())?;
+    let gp = controller::h2_hinf::plant_of(&input, &Default::default())?;
     let g_opt = hinf_state_feedback_opt(&gp, &GammaOptions::default())?.gamma_opt;
     for (alpha, beta) in [(1.0, 1.0), (10.0, 1.0)] {
         let lmi = controller::lmi::khargonekar_rotea(&gp, alpha, beta)?;

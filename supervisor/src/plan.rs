@@ -49,6 +49,48 @@ pub enum FaultNode {
     Controller,
 }
 
+/// What a fault acts on (`target` in `[[fault]]`, the part after `KIND:` in `--fault`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultTarget {
+    /// The plant process (kill).
+    Plant,
+    /// The estimator process (kill).
+    Estimator,
+    /// The active controller process (kill).
+    Controller,
+    /// The plant's measurement (drop).
+    Measurement,
+    /// The command the plant applies (nan, delay).
+    Command,
+    /// The supervisor itself (abort).
+    Supervisor,
+}
+
+impl FaultTarget {
+    /// Every target, in the order the CLI help lists them.
+    pub const ALL: [FaultTarget; 6] = [
+        FaultTarget::Plant,
+        FaultTarget::Estimator,
+        FaultTarget::Controller,
+        FaultTarget::Measurement,
+        FaultTarget::Command,
+        FaultTarget::Supervisor,
+    ];
+
+    /// The name in scenario files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            FaultTarget::Plant => "plant",
+            FaultTarget::Estimator => "estimator",
+            FaultTarget::Controller => "controller",
+            FaultTarget::Measurement => "measurement",
+            FaultTarget::Command => "command",
+            FaultTarget::Supervisor => "supervisor",
+        }
+    }
+}
+
 /// What a fault does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -75,9 +117,9 @@ pub enum FaultKind {
 pub struct FaultEntry {
     /// What the fault does.
     pub kind: FaultKind,
-    /// The target: `plant`, `estimator`, `controller` (kill), `measurement` (drop) or
-    /// `command` (nan, delay).
-    pub target: String,
+    /// The target: `plant`, `estimator`, `controller` (kill), `measurement` (drop),
+    /// `command` (nan, delay) or `supervisor` (abort).
+    pub target: FaultTarget,
     /// Simulated time of the fault, s.
     pub at_s: f64,
     /// Duration of a drop or delay, s (0 for kill and nan).
@@ -109,6 +151,12 @@ impl FaultEntry {
         let (target, when) = rest
             .split_once('@')
             .ok_or_else(|| bad("expected KIND:TARGET@S"))?;
+        let target = FaultTarget::ALL
+            .into_iter()
+            .find(|t| t.name() == target)
+            .ok_or_else(|| {
+                bad("target must be plant, estimator, controller, measurement, command or supervisor")
+            })?;
         let kind = match kind {
             "kill" => FaultKind::Kill,
             "drop" => FaultKind::Drop,
@@ -137,7 +185,7 @@ impl FaultEntry {
         };
         let f = Self {
             kind,
-            target: target.to_owned(),
+            target,
             at_s,
             for_s,
             ticks,
@@ -149,15 +197,16 @@ impl FaultEntry {
     pub fn problem(&self) -> Option<String> {
         let ok_target = match self.kind {
             FaultKind::Kill => self.kill_target().is_some(),
-            FaultKind::Drop => self.target == "measurement",
-            FaultKind::Nan | FaultKind::Delay => self.target == "command",
-            FaultKind::Abort => self.target == "supervisor",
+            FaultKind::Drop => self.target == FaultTarget::Measurement,
+            FaultKind::Nan | FaultKind::Delay => self.target == FaultTarget::Command,
+            FaultKind::Abort => self.target == FaultTarget::Supervisor,
         };
         if !ok_target {
             return Some(format!(
                 "target {:?} does not fit {:?} (kill: plant|estimator|controller, drop: \
                  measurement, nan/delay: command, abort: supervisor)",
-                self.target, self.kind
+                self.target.name(),
+                self.kind
             ));
         }
         if !(self.at_s.is_finite() && self.at_s >= 0.0 && self.for_s.is_finite())
@@ -173,11 +222,11 @@ impl FaultEntry {
 
     /// The node a kill fault hits.
     pub fn kill_target(&self) -> Option<FaultNode> {
-        match self.target.as_str() {
-            "plant" => Some(FaultNode::Plant),
-            "estimator" => Some(FaultNode::Estimator),
-            "controller" => Some(FaultNode::Controller),
-            _ => None,
+        match self.target {
+            FaultTarget::Plant => Some(FaultNode::Plant),
+            FaultTarget::Estimator => Some(FaultNode::Estimator),
+            FaultTarget::Controller => Some(FaultNode::Controller),
+            FaultTarget::Measurement | FaultTarget::Command | FaultTarget::Supervisor => None,
         }
     }
 

@@ -299,7 +299,7 @@ impl Scenario {
         if !sigmas_ok {
             return Err(invalid(
                 "noise",
-                s.reference.span(),
+                table_span(text, "noise"),
                 "noise standard deviations must be finite and non-negative".to_owned(),
             ));
         }
@@ -324,7 +324,11 @@ impl Scenario {
             && !declared.contains_key(name)
         {
             let m = format!("{name:?} is not a [controllers.NAME] entry of this scenario");
-            return Err(invalid("controller.named", s.reference.span(), m));
+            return Err(invalid(
+                "controller.named",
+                table_span(text, "controller"),
+                m,
+            ));
         }
         for w in &s.swap {
             let at = w.get_ref().at_s;
@@ -351,7 +355,7 @@ impl Scenario {
         {
             return Err(invalid(
                 "controller.command",
-                s.reference.span(),
+                table_span(text, "controller"),
                 "must name a program: [\"path\", \"args\"...]".to_owned(),
             ));
         }
@@ -392,4 +396,28 @@ impl Scenario {
     pub fn ticks(&self) -> u64 {
         (self.duration_s() / self.ts_s()).round() as u64
     }
+}
+
+/// Where table `name` starts in a scenario's text: its `[name]` header, or the first
+/// `name = …` / `name.key = …` line (an inline or dotted table); the file's start if neither is
+/// there. The tables that are plain structs (`[noise]`, `[controller]`) carry no span of their
+/// own, and an error must name the line the user has to change.
+fn table_span(text: &str, name: &str) -> std::ops::Range<usize> {
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim_start();
+        let header = t
+            .strip_prefix('[')
+            .and_then(|r| r.split(']').next())
+            .is_some_and(|h| h.trim() == name);
+        let key = t
+            .strip_prefix(name)
+            .is_some_and(|r| r.trim_start().starts_with('=') || r.starts_with('.'));
+        if header || key {
+            let start = offset + (line.len() - t.len());
+            return start..start + t.trim_end().len();
+        }
+        offset += line.len();
+    }
+    0..0
 }

@@ -205,3 +205,27 @@ fn bad_guidance_gains_are_refused_with_their_line() {
         + 1;
     assert!(msg.contains(&format!("bad.toml:{line}")), "{msg}");
 }
+
+#[test]
+fn bad_noise_and_controller_tables_are_refused_with_their_own_line() {
+    let text = HELIX.replace(
+        "measurement_sigma_ftps = [1.0, 1.0, 1.0]",
+        "measurement_sigma_ftps = [1.0, -1.0, 1.0]",
+    );
+    assert_ne!(text, HELIX, "the helix sets measurement_sigma_ftps");
+    let msg = parse_err(&text).to_string();
+    assert!(msg.contains("noise"), "{msg}");
+    assert!(
+        msg.starts_with(&format!("bad.toml:{}:", line_of(&text, "[noise]"))),
+        "{msg}"
+    );
+
+    let text = HELIX.replacen("[controller]", "[controller]\ncommand = []", 1);
+    assert_ne!(text, HELIX, "the helix has [controller]");
+    let msg = parse_err(&text).to_string();
+    assert!(msg.contains("controller.command"), "{msg}");
+    assert!(
+        msg.starts_with(&format!("bad.toml:{}:", line_of(&text, "[controller]"))),
+        "{msg}"
+    );
+}

@@ -14,6 +14,7 @@ mod orphans;
 pub mod ports;
 pub mod run;
 pub mod samples;
+pub mod task;
 pub mod wake;
 
 pub use anticipate::TickSchedule;
@@ -24,6 +25,7 @@ pub use orphans::remove_empty_node_dirs;
 pub use ports::{Transport, WireSample};
 pub use run::{DomainState, NodeCensus, RunConfig, RunId, TOKEN_ENV, token_from_env};
 pub use samples::*;
+pub use task::{NodeTask, Pass, run_task};
 pub use wake::Waiter;
 
 /// Current CLOCK_MONOTONIC time, ns; comparable across the processes of one machine.

@@ -39,6 +39,12 @@ pub type Transport = iceoryx2::service::ipc::Service;
 pub type PubSubService<T> = publish_subscribe::PortFactory<Transport, T, ()>;
 /// Wake event service.
 pub type EventService = event::PortFactory<Transport>;
+/// A subscriber to the samples of topic `T` (what [`crate::Endpoint::subscriber`] opens).
+pub type SampleSubscriber<T> = iceoryx2::port::subscriber::Subscriber<Transport, T, ()>;
+/// A publisher of the samples of topic `T` (what [`crate::Endpoint::publisher`] opens).
+pub type SamplePublisher<T> = iceoryx2::port::publisher::Publisher<Transport, T, ()>;
+/// A notifier on a node's wake event (what [`crate::Endpoint::wake_notifier`] opens).
+pub type WakeNotifier = iceoryx2::port::notifier::Notifier<Transport>;
 /// Swap request–response service.
 pub type SwapService = request_response::PortFactory<Transport, SwapRequest, (), SwapResponse, ()>;
 

@@ -1,7 +1,7 @@
 //! The H2 and H∞ output-feedback designs of the R-50 tracking loop (paper §3.3), from the
 //! generalized plant of [`crate::robust`] to an accepted [`Design`].
 
-use crate::design::{Design, Kind};
+use crate::kind::{Design, Kind};
 use crate::robust::{
     self, DesignInput, PlantWeights, default_q, default_r, default_z_noise, tracking_plant,
 };
