@@ -16,7 +16,7 @@ use wire::ports::{
     send,
 };
 use wire::{
-    Command, Control, ControlKind, Endpoint, N_INPUTS, NodeTask, Pass, Role, RunConfig,
+    Command, Control, ControlKind, Endpoint, N_INPUTS, NodeTask, Pass, Role, RunDomain,
     SampleHeader, Tick, Topic, Truth, WireError,
 };
 
@@ -181,7 +181,7 @@ fn fly(args: &Args) -> Result<(), String> {
         cc: matrix(&design, "cc")?,
         dc: matrix(&design, "dc")?,
     };
-    let run: RunConfig = args.run.parse().map_err(|e| format!("{e}"))?;
+    let run: RunDomain = args.run.parse().map_err(|e| format!("{e}"))?;
     let name = format!("controller-{}", args.id);
     let ep =
         Endpoint::open(&run, Role::Controller, &name, Duration::ZERO).map_err(|e| e.to_string())?;

@@ -1,8 +1,8 @@
-//! `helirig bench`: the command line of `supervisor::bench`.
+//! `helirig bench`: the command line of `supervisor::commands::bench`.
 
 use crate::FlightArgs;
 use anyhow::Result;
-use supervisor::bench::{BenchPlan, Scheduling};
+use supervisor::commands::bench::{BenchPlan, Scheduling};
 
 /// Which real-time runs `helirig bench` flies.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -49,7 +49,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
     let mut config = args.flight.config()?;
     config.controller.kind = args.controller.into();
     crate::realtime_args::set_priority(&mut config, args.rt_priority)?;
-    let base = supervisor::launch::RunRequest::unattended(config, std::env::current_exe()?);
+    let base = supervisor::commands::run::RunRequest::unattended(config, std::env::current_exe()?);
     let plan = BenchPlan {
         design_repeats: args.design_repeats,
         lockstep_s: args.lockstep_s,
@@ -61,11 +61,11 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
             SchedulingArg::Other => Scheduling::Other,
         },
     };
-    let report = supervisor::bench::bench(&base, plan)?;
+    let report = supervisor::commands::bench::bench(&base, plan)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        println!("{}", supervisor::bench::text(&report));
+        println!("{}", supervisor::commands::bench::text(&report));
     }
     Ok(())
 }

@@ -7,7 +7,7 @@ use wire::ports::{
     NODE_SUBSCRIBER_BUFFER, WAKE_MAX_LISTENERS, WAKE_MAX_NODES, WAKE_MAX_NOTIFIERS,
     WIRE_VERSION_KEY,
 };
-use wire::{Role, RunConfig, RunId, ServiceNames, Topic};
+use wire::{Role, RunDomain, RunId, ServiceNames, Topic};
 
 /// The run id whose names the JSON spells out (any valid id gives the same pattern).
 const EXAMPLE_RUN: &str = "example-run";
@@ -34,15 +34,13 @@ fn constants() -> Value {
         "TICK_FLAG_DROP_MEASUREMENT": wire::TICK_FLAG_DROP_MEASUREMENT,
         "TICK_DELAY_SHIFT": wire::TICK_DELAY_SHIFT, "TICK_DELAY_MASK": wire::TICK_DELAY_MASK,
         "CONTROL_STOP": wire::ControlKind::Stop as u32,
-        "CONTROL_SHADOW": wire::ControlKind::Shadow as u32,
-        "CONTROL_ACTIVATE": wire::ControlKind::Activate as u32,
         "INPUT_LIMIT_RAD": plant::sim::INPUT_LIMIT_RAD,
     })
 }
 
 /// The layout document.
 pub(crate) fn document() -> Result<Value> {
-    let run = RunConfig::new(RunId::new(EXAMPLE_RUN)?);
+    let run = RunDomain::new(RunId::new(EXAMPLE_RUN)?);
     let names = ServiceNames::new(&run.run_id);
     let topics: Vec<Value> = Topic::ALL
         .iter()

@@ -1,291 +1,25 @@
 //! The `helirig` command line: parses the arguments and dispatches to the crates.
 
 use anyhow::Result;
-use clap::{Parser, Subcommand};
+use clap::Parser;
 use std::process::ExitCode;
 
 mod bench_cmd;
+mod cli;
 mod compare_cmd;
 mod layout_cmd;
 mod realtime_args;
 mod run_cmd;
 
-use run_cmd::SinkArgs;
+pub(crate) use cli::{
+    Cli, Command, DesignArgs, FlightArgs, KindArg, ModelArgs, NodeArgs, Overrides, ReplayArgs,
+    RoleArg, SwapArgs,
+};
 
 /// Exit code for a bad configuration or bad arguments (clap uses 2 for bad flags too).
 const EXIT_USAGE: u8 = 2;
 /// Exit code of a run ended by Ctrl-C (128 + SIGINT), as shells report it.
 const EXIT_INTERRUPTED: u8 = 130;
-
-#[derive(Parser)]
-#[command(
-    name = "helirig",
-    version,
-    about = "Digital flight control of the Yamaha R-50 model helicopter, after Mahmoud & Koesdwiady (2012)",
-    long_about = "Digital flight control of the Yamaha R-50 model helicopter, after Mahmoud & \
-Koesdwiady (2012).\n\nModel note: the shipped cruise model has the paper's cruise structure but \
-takes its derivatives from the hover-identified set (Mettler et al. 2000), because the \
-cruise-identified derivatives are not available to this project; load your own table with \
---model PATH."
-)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Show the model: states, A, B, C, F, G, open-loop modes and its provenance.
-    Model(ModelArgs),
-    /// Design a controller (or only the Kalman filter) and show gains, poles, norms, γ.
-    Design(DesignArgs),
-    /// Fly a scenario: plant, estimator and controller as separate processes over iceoryx2.
-    Run(run_cmd::RunArgs),
-    /// Re-stream a `--record` file to Rerun with the same entity paths as the live run.
-    Replay(ReplayArgs),
-    /// Swap the controller of a running rig (live, bumpless, zero ticks lost).
-    Swap(SwapArgs),
-    /// Fly every design on the paper's steps and helix over seeds and judge the paper's findings.
-    Compare(compare_cmd::CompareArgs),
-    /// Measure design times, the lockstep rate beside the in-process loop, real-time latency.
-    Bench(bench_cmd::BenchArgs),
-    /// Remove what dead runs left in iceoryx2 (through its API) and list it, and the runs alive.
-    Clean,
-    /// Internal: one node process of a running rig (started by `helirig run`).
-    #[command(hide = true)]
-    Node(NodeArgs),
-    /// Internal: the wire's sample layouts and protocol numbers as JSON (for other languages).
-    #[command(hide = true)]
-    WireLayout,
-    /// Internal: compute until the parent process is gone (`helirig bench --load N`).
-    #[command(hide = true)]
-    Busy,
-}
-
-/// The scenario and what `run` may override in it.
-#[derive(clap::Args)]
-struct FlightArgs {
-    /// A shipped scenario (helix, steps) or a scenario file.
-    #[arg(long, default_value = supervisor::scenario::DEFAULT_SCENARIO, value_name = "NAME|FILE")]
-    scenario: String,
-    #[command(flatten)]
-    overrides: Overrides,
-    /// Read the trajectory as a world-frame target flown with guidance (world), or as the
-    /// paper's body-frame velocity references (body).
-    #[arg(long, value_enum, value_name = "FRAME")]
-    frame: Option<FrameArg>,
-}
-
-/// What `run` and `compare` may override in a scenario.
-#[derive(clap::Args)]
-struct Overrides {
-    /// Override the scenario's model (a shipped name or a path).
-    #[arg(long, value_name = "NAME|FILE")]
-    model: Option<String>,
-    /// Override the scenario's noise seed (compare: the first of its seeds).
-    #[arg(long, value_name = "N")]
-    seed: Option<u64>,
-    /// Override the scenario's duration, seconds.
-    #[arg(long, value_name = "S", value_parser = positive_seconds)]
-    duration: Option<f64>,
-    /// Inject process and measurement noise (on) or fly noise-free (off).
-    #[arg(long, value_enum)]
-    noise: Option<Switch>,
-}
-
-/// `--noise`: on or off.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum Switch {
-    /// Enabled.
-    On,
-    /// Disabled.
-    Off,
-}
-
-/// A built-in controller design on the command line (the names of [`controller::Kind`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub(crate) enum KindArg {
-    /// Discrete LQI on the true state.
-    Lqi,
-    /// LQI gain on the Kalman estimate.
-    Lqgi,
-    /// H2-optimal output feedback.
-    H2,
-    /// H∞ output feedback.
-    Hinf,
-    /// Mixed H2/H∞.
-    Mixed,
-}
-
-impl From<KindArg> for controller::Kind {
-    fn from(k: KindArg) -> Self {
-        match k {
-            KindArg::Lqi => controller::Kind::Lqi,
-            KindArg::Lqgi => controller::Kind::Lqgi,
-            KindArg::H2 => controller::Kind::H2,
-            KindArg::Hinf => controller::Kind::Hinf,
-            KindArg::Mixed => controller::Kind::Mixed,
-        }
-    }
-}
-
-/// `helirig node ROLE`: which node process to be.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum RoleArg {
-    /// The simulated R-50.
-    Plant,
-    /// The Kalman estimator.
-    Estimator,
-    /// A tracking controller (`--kind`).
-    Controller,
-}
-
-impl Overrides {
-    /// Scenario `name` (shipped or a file) with the overrides applied.
-    fn config(&self, name: &str) -> Result<supervisor::RunConfig> {
-        let (scenario, _) = supervisor::Scenario::load(name)?;
-        let mut config = supervisor::RunConfig::from_scenario(&scenario);
-        if let Some(m) = &self.model {
-            config.model = m.clone();
-        }
-        if let Some(seed) = self.seed {
-            config.seed = seed;
-        }
-        if let Some(d) = self.duration {
-            config.duration_s = d;
-        }
-        if let Some(n) = self.noise {
-            config.noise.enabled = n == Switch::On;
-        }
-        Ok(config)
-    }
-}
-
-/// `--frame`: how the scenario's trajectory is read.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-enum FrameArg {
-    /// A world-frame target: guidance through the attitude and a position loop.
-    World,
-    /// The paper's body-frame velocity references, no position loop.
-    Body,
-}
-
-impl From<FrameArg> for supervisor::trajectory::Frame {
-    fn from(f: FrameArg) -> Self {
-        match f {
-            FrameArg::World => Self::World,
-            FrameArg::Body => Self::Body,
-        }
-    }
-}
-
-impl FlightArgs {
-    /// The scenario file with the overrides applied.
-    fn config(&self) -> Result<supervisor::RunConfig> {
-        let mut config = self.overrides.config(&self.scenario)?;
-        if let Some(f) = self.frame {
-            config.reference.set_frame(f.into());
-        }
-        if let Some(problem) = config.problem() {
-            return Err(UsageError(problem).into());
-        }
-        Ok(config)
-    }
-}
-
-#[derive(clap::Args)]
-struct SwapArgs {
-    /// The controller to swap to: lqi, lqgi, h2, hinf, mixed, or a `[controllers.NAME]` of
-    /// the running scenario.
-    #[arg(
-        long,
-        value_name = "KIND|NAME",
-        required_unless_present = "to_command",
-        conflicts_with = "to_command"
-    )]
-    to: Option<String>,
-    /// Swap to a controller program not declared in the scenario, e.g. "python3 my.py".
-    #[arg(long, value_name = "COMMAND LINE")]
-    to_command: Option<String>,
-    /// The run id `helirig run` printed (optional with one rig running).
-    #[arg(long, value_name = "ID")]
-    run: Option<String>,
-    /// How long to wait for the outcome, seconds.
-    #[arg(long, default_value_t = 60.0, value_name = "S", value_parser = positive_seconds)]
-    timeout: f64,
-}
-
-#[derive(clap::Args)]
-struct ReplayArgs {
-    /// A file written by `helirig run --record`.
-    #[arg(value_name = "FILE.bin")]
-    file: std::path::PathBuf,
-    #[command(flatten)]
-    sink: SinkArgs,
-}
-
-#[derive(clap::Args)]
-struct NodeArgs {
-    /// Which node.
-    #[arg(value_enum)]
-    role: RoleArg,
-    /// The run's isolation argument, from the supervisor.
-    #[arg(long)]
-    run: String,
-    /// The run configuration, JSON.
-    #[arg(long)]
-    config: String,
-    /// Spin before blocking, µs.
-    #[arg(long, default_value_t = 0)]
-    spin_us: u64,
-    /// Controller kind.
-    #[arg(long, value_enum, default_value = "lqi")]
-    kind: KindArg,
-    /// Controller wire id.
-    #[arg(long, default_value_t = 1)]
-    id: u32,
-    /// Bumpless tracking (the controller takes over a running loop).
-    #[arg(long)]
-    bumpless: bool,
-    /// Real-time scheduling to take, JSON (`supervisor::realtime::Request`).
-    #[arg(long)]
-    realtime: Option<String>,
-}
-
-#[derive(clap::Args)]
-struct DesignArgs {
-    /// lqi, lqgi, h2, hinf, mixed, or kalman (the estimator alone).
-    #[arg(long, value_name = "KIND")]
-    controller: String,
-    /// A shipped scenario (helix, steps) or a scenario file: weights and noise come from it.
-    #[arg(long, default_value = supervisor::scenario::DEFAULT_SCENARIO, value_name = "NAME|FILE")]
-    scenario: String,
-    /// Override the scenario's model (a shipped name or a path).
-    #[arg(long, value_name = "NAME|FILE")]
-    model: Option<String>,
-    /// Print the `design` JSON contract instead of text.
-    #[arg(long)]
-    json: bool,
-}
-
-#[derive(clap::Args)]
-struct ModelArgs {
-    /// A shipped model name (r50-cruise, r50-hover) or the path of a model TOML file.
-    #[arg(long, default_value = plant::source::DEFAULT_MODEL, value_name = "NAME|FILE")]
-    model: String,
-    /// Sample time of the discrete model, seconds.
-    #[arg(long, default_value_t = 0.01, value_name = "S", value_parser = positive_seconds)]
-    ts: f64,
-    /// Print JSON (the `model` object of the design contract) instead of text.
-    #[arg(long)]
-    json: bool,
-    /// Run the paper's Fig. 1 test: unit step on all inputs, continuous vs discrete u, v, w.
-    #[arg(long)]
-    check: bool,
-    /// Duration of the --check comparison, seconds.
-    #[arg(long, default_value_t = 2.0, value_name = "S", requires = "check", value_parser = positive_seconds)]
-    duration: f64,
-}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -305,7 +39,7 @@ fn main() -> ExitCode {
                         .is_some_and(|v| v.is_user_error())
                     || e.downcast_ref::<supervisor::SetupError>()
                         .is_some_and(|s| s.is_user_error())
-                    || e.downcast_ref::<supervisor::launch::LaunchError>()
+                    || e.downcast_ref::<supervisor::commands::run::LaunchError>()
                         .is_some_and(|l| l.is_user_error())
                     || e.downcast_ref::<supervisor::compare::CompareError>()
                         .is_some_and(|c| c.is_user_error())
@@ -404,20 +138,20 @@ fn design(args: &DesignArgs) -> Result<()> {
     let design = kind.map(|k| setup.design(k)).transpose()?;
     let design_time_s = started.elapsed().as_secs_f64();
     if args.json {
-        let v = supervisor::report::design_json(&setup, design.as_ref(), design_time_s)?;
+        let v = supervisor::commands::design::design_json(&setup, design.as_ref(), design_time_s)?;
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!(
             "{}",
-            supervisor::report::design_text(&setup, design.as_ref(), design_time_s)?
+            supervisor::commands::design::design_text(&setup, design.as_ref(), design_time_s)?
         );
     }
     Ok(())
 }
 
 fn clean() -> Result<()> {
-    let registry = supervisor::registry::ensure_dir()?;
-    let found = supervisor::registry::lookup();
+    let registry = supervisor::housekeeping::registry::ensure_dir()?;
+    let found = supervisor::housekeeping::registry::lookup();
     for id in &found.cleaned {
         println!("removed run {id}: its dead nodes and its iceoryx2 domain");
     }
@@ -454,7 +188,7 @@ fn replay(args: &ReplayArgs) -> Result<()> {
 }
 
 fn node(args: &NodeArgs) -> Result<()> {
-    use supervisor::launch::NodeRole;
+    use supervisor::commands::node::NodeRole;
     let role = match args.role {
         RoleArg::Plant => NodeRole::Plant,
         RoleArg::Estimator => NodeRole::Estimator,
@@ -464,13 +198,13 @@ fn node(args: &NodeArgs) -> Result<()> {
             bumpless: args.bumpless,
         },
     };
-    let run: wire::RunConfig = args.run.parse()?;
+    let run: wire::RunDomain = args.run.parse()?;
     let spin = std::time::Duration::from_micros(args.spin_us);
     let realtime = match &args.realtime {
         Some(json) => serde_json::from_str(json)?,
         None => supervisor::realtime::Request::default(),
     };
-    let (reason, counters) = supervisor::launch::run_node(
+    let (reason, counters) = supervisor::commands::node::run_node(
         role,
         &run,
         wire::token_from_env()?,
@@ -503,13 +237,13 @@ fn swap(args: &SwapArgs) -> Result<()> {
     let id = match &args.run {
         Some(id) => id.clone(),
         None => {
-            let running = supervisor::registry::running();
+            let running = supervisor::housekeeping::registry::running();
             match running.as_slice() {
                 [one] => one.clone(),
                 [] => {
                     return Err(UsageError(format!(
                         "no running rig found in {}; give --run ID",
-                        supervisor::registry::dir().display()
+                        supervisor::housekeeping::registry::dir().display()
                     ))
                     .into());
                 }
@@ -524,9 +258,9 @@ fn swap(args: &SwapArgs) -> Result<()> {
             }
         }
     };
-    let run: wire::RunConfig = id.parse()?;
+    let run: wire::RunDomain = id.parse()?;
     let timeout = std::time::Duration::from_secs_f64(args.timeout);
-    let r = supervisor::rig::remote::request_swap(&run, request, timeout)?;
+    let r = supervisor::rig::swap::remote::request_swap(&run, request, timeout)?;
     let from = wire::decode_fixed_str(&r.from_kind);
     let to = wire::decode_fixed_str(&r.to_kind);
     if r.is_ok() {

@@ -78,35 +78,37 @@ impl SinkArgs {
 pub(crate) fn run(args: &RunArgs) -> Result<()> {
     let mut config = args.flight.config()?;
     if let Some(k) = &args.controller {
-        let target = supervisor::named::resolve(&config.controllers, k)
+        let target = supervisor::config::controllers::resolve(&config.controllers, k)
             .map_err(|why| UsageError(format!("--controller: {why}")))?;
         match target {
-            supervisor::named::Target::Named(name, _) => config.controller.named = Some(name),
-            supervisor::named::Target::Builtin(kind) => {
+            supervisor::config::controllers::Target::Named(name, _) => {
+                config.controller.named = Some(name)
+            }
+            supervisor::config::controllers::Target::Builtin(kind) => {
                 config.controller.kind = kind;
                 config.controller.named = None;
             }
             // `resolve` gives a kind or a declared name; a bare command is `swap`'s alone.
-            supervisor::named::Target::Command(_) => {
+            supervisor::config::controllers::Target::Command(_) => {
                 return Err(UsageError(format!("--controller {k:?}: not a controller")).into());
             }
         }
     }
     for spec in &args.swap_at {
-        let entry = supervisor::plan::SwapEntry::parse(spec, &config.controllers);
+        let entry = supervisor::config::schedule::SwapEntry::parse(spec, &config.controllers);
         config.swaps.push(entry.map_err(UsageError)?);
     }
     for spec in &args.fault {
         config
             .faults
-            .push(supervisor::plan::FaultEntry::parse(spec).map_err(UsageError)?);
+            .push(supervisor::config::schedule::FaultEntry::parse(spec).map_err(UsageError)?);
     }
     if args.no_bumpless {
         config.controller.bumpless = false;
     }
     args.realtime.apply(&mut config)?;
     let sink = args.sink.sink(&config.scenario);
-    let request = supervisor::launch::RunRequest {
+    let request = supervisor::commands::run::RunRequest {
         sink,
         config,
         lockstep: args.lockstep,
@@ -117,8 +119,8 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         exe: std::env::current_exe()?,
         run_id: args.run_id.clone(),
     };
-    let report = supervisor::launch::run(&request)?;
-    println!("{}", supervisor::launch::table(&report.summary));
+    let report = supervisor::commands::run::run(&request)?;
+    println!("{}", supervisor::summary::table::table(&report.summary));
     if let Some(p) = &args.record {
         println!("recording: {}", p.display());
     }

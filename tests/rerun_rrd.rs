@@ -93,7 +93,7 @@ fn a_lockstep_run_saved_as_rrd_reads_back_with_every_path() {
         stdout.contains(&format!("rerun recording: {}", rrd.display())),
         "{stdout}"
     );
-    let (header, records) = supervisor::recording::read(&bin).expect("recording");
+    let (header, records) = supervisor::record::file::read(&bin).expect("recording");
     assert_eq!(records.len(), 200);
     let got = read_rrd(&rrd).expect("rrd decodes");
     assert_contract(&got, records.len());

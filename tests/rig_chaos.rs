@@ -73,7 +73,7 @@ fn schedule(seed: u64) -> (Vec<String>, u64, u64) {
 /// once ticks flow (the plant has subscribed by then: a sample sent before reaches nobody);
 /// returns how many were sent.
 fn send_foreign(files: &RunFiles, n: u32) -> u32 {
-    let run = wire::RunConfig::new(wire::RunId::new(&files.run_id).expect("id"));
+    let run = wire::RunDomain::new(wire::RunId::new(&files.run_id).expect("id"));
     let names = wire::ServiceNames::new(&run.run_id);
     common::wait_for_recording(&files.record);
     let Ok(node) = wire::ports::create_node(&run, "chaos") else {
@@ -114,7 +114,7 @@ fn fly(seed: u64) {
     let context = format!("seed {seed}, schedule {flags:?}\n{}", text(&out));
     assert!(out.status.success(), "{context}");
     let s = summary(&files.summary);
-    let (_, records) = supervisor::recording::read(&files.record).expect("recording");
+    let (_, records) = supervisor::record::file::read(&files.record).expect("recording");
 
     // Every tick exactly once, in order.
     let ticks = (DURATION_S * 100.0) as usize;

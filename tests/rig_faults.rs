@@ -160,7 +160,7 @@ fn a_foreign_command_publisher_is_rejected_and_counted() {
     ])
     .spawn()
     .expect("rig starts");
-    let run = wire::RunConfig::new(wire::RunId::new(run_id).expect("id"));
+    let run = wire::RunDomain::new(wire::RunId::new(run_id).expect("id"));
     // Wait until the rig's services exist, then join the run as an impostor.
     let names = wire::ServiceNames::new(&run.run_id);
     let mut sent = 0u32;
@@ -245,7 +245,7 @@ fn a_stalled_plant_holds_and_loses_no_record() {
     let s = summary(&files.summary);
     assert_eq!(s["ticks"], 300, "every tick recorded: {s}");
     assert!(s["held_ticks"].as_u64().expect("held") >= 1, "{s}");
-    let (_, records) = supervisor::recording::read(&files.record).expect("recording reads");
+    let (_, records) = supervisor::record::file::read(&files.record).expect("recording reads");
     assert!(records.iter().enumerate().all(|(k, r)| r.tick == k as u64));
     assert_no_stale_resources(&files.run_id);
 }

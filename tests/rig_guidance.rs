@@ -27,7 +27,7 @@ fn fly(name: &str, extra: &[&str]) -> (serde_json::Value, Vec<supervisor::record
     assert!(out.status.success(), "{}", text(&out));
     let s = summary(&files.summary);
     assert_no_stale_resources(s["run_id"].as_str().expect("run id"));
-    let (_, records) = supervisor::recording::read(&files.record).expect("recording");
+    let (_, records) = supervisor::record::file::read(&files.record).expect("recording");
     (s, records)
 }
 

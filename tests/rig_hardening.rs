@@ -130,7 +130,7 @@ fn clean_until_settled(registry: &Path, run_ids: &[&str]) -> String {
 
 /// Every file of iceoryx2's that names `run_id`: segments in /dev/shm, service and node files.
 fn iceoryx2_files_of(run_id: &str) -> Vec<PathBuf> {
-    let prefix = wire::RunConfig::new(wire::RunId::new(run_id).expect("id")).prefix();
+    let prefix = wire::RunDomain::new(wire::RunId::new(run_id).expect("id")).prefix();
     let mut found: Vec<PathBuf> = shared_memory_of(run_id)
         .into_iter()
         .map(PathBuf::from)
@@ -298,7 +298,7 @@ fn a_very_long_run_interrupted_exits_130_with_its_summary() {
     assert_eq!(ended.code(), Some(130), "{ended:?}");
     let s = common::summary(&files.summary);
     assert_eq!(s["interrupted"], true, "{s}");
-    let (_, records) = supervisor::recording::read(&files.record).expect("recording");
+    let (_, records) = supervisor::record::file::read(&files.record).expect("recording");
     assert_eq!(s["ticks"], records.len() as u64);
     common::assert_no_stale_resources(&files.run_id);
 }
@@ -330,7 +330,7 @@ fn replay_refuses_a_missing_or_corrupt_file_and_replays_a_truncated_one() {
     let out = helirig(&files.run_args(&["--lockstep", "--duration", "1"]));
     assert!(out.status.success(), "{}", text(&out));
     let whole = std::fs::read(&files.record).expect("recording");
-    let (_, records) = supervisor::recording::read(&files.record).expect("reads");
+    let (_, records) = supervisor::record::file::read(&files.record).expect("reads");
     // Cut in the middle of the file: about half the records remain whole.
     let cut = dir.join("cut.bin");
     std::fs::write(&cut, &whole[..whole.len() / 2]).expect("write");

@@ -23,7 +23,7 @@ fn start(dir: &Path, name: &str, extra: &[&str]) -> (Child, String, PathBuf, Pat
 
 /// Waits until the run's tick service exists (the supervisor is flying or about to).
 fn wait_flying(run_id: &str) {
-    let run = wire::RunConfig::new(wire::RunId::new(run_id).expect("id"));
+    let run = wire::RunDomain::new(wire::RunId::new(run_id).expect("id"));
     let tick = wire::ServiceNames::new(&run.run_id).topic(wire::Topic::Tick);
     let up = (0..500).any(|_| {
         let found = run.list_services().is_ok_and(|s| s.contains(&tick));
@@ -71,7 +71,7 @@ fn key_4_swaps_a_flying_rig_to_hinf_without_losing_a_tick() {
     // LQI → H∞ matches the last applied input exactly (see tests/rig_swap.rs).
     let jump = swaps[0]["jump_rad"].as_f64().expect("jump");
     assert!(jump < 0.05, "bumpless jump {jump} rad");
-    let (_, records) = supervisor::recording::read(&rec).expect("recording reads");
+    let (_, records) = supervisor::record::file::read(&rec).expect("recording reads");
     assert_eq!(records.len(), 500);
     let flip = swaps[0]["tick"].as_u64().expect("tick") as usize;
     assert_eq!(
@@ -94,7 +94,7 @@ fn key_q_ends_the_run_with_a_complete_recording() {
     assert_eq!(s["interrupted"], true);
     let ticks = s["ticks"].as_u64().expect("ticks");
     assert!(ticks > 0 && ticks < 3000, "stopped early: {ticks} ticks");
-    let (_, records) = supervisor::recording::read(&rec).expect("recording reads");
+    let (_, records) = supervisor::record::file::read(&rec).expect("recording reads");
     assert_eq!(
         records.len() as u64,
         ticks,

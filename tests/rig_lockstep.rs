@@ -32,7 +32,7 @@ fn fly(
         rec.to_str().expect("utf-8"),
     ]);
     assert!(out.status.success(), "{}", text(&out));
-    let (header, records) = supervisor::recording::read(&rec).expect("recording reads");
+    let (header, records) = supervisor::record::file::read(&rec).expect("recording reads");
     assert_eq!(header.wire_version, wire::WIRE_VERSION);
     (summary(&sum), records)
 }

@@ -74,7 +74,7 @@ fn lockstep_swaps_through_a_python_controller_are_bumpless_and_a_raising_one_is_
         reason.ends_with("ValueError: gain schedule out of range)"),
         "the reason quotes the Python error's last line: {reason}"
     );
-    let (_, records) = supervisor::recording::read(&files.record).expect("recording reads");
+    let (_, records) = supervisor::record::file::read(&files.record).expect("recording reads");
     assert_eq!(records.len(), 1200);
     for w in swaps.iter().filter(|w| w["ok"] == true) {
         let jump = w["jump_rad"].as_f64().expect("jump");

@@ -84,7 +84,8 @@ fn interrupt(name: &str, whole_group: bool) {
         ticks > 0 && ticks < 6000,
         "{name}: stopped early with {ticks} ticks"
     );
-    let (_, records) = supervisor::recording::read(&rec).expect("recording complete and readable");
+    let (_, records) =
+        supervisor::record::file::read(&rec).expect("recording complete and readable");
     assert_eq!(
         records.len() as u64,
         ticks,
@@ -117,7 +118,7 @@ fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
     // SIGKILL to the supervisor alone: nothing of it runs to clean up.
     child.kill().expect("SIGKILL");
     child.wait().expect("reaped");
-    let run = wire::RunConfig::new(wire::RunId::new(&files.run_id).expect("id"));
+    let run = wire::RunDomain::new(wire::RunId::new(&files.run_id).expect("id"));
     // Its children see their parent gone and exit (iceoryx2 may clean the dead supervisor's
     // node as they go); the run's domain segment stays.
     let mut census = run.node_census().expect("census");

@@ -21,7 +21,7 @@ fn fly(dir: &Path, name: &str, extra: &[&str]) -> (serde_json::Value, Vec<TickRe
     let out = helirig(&files.run_args(extra));
     assert!(out.status.success(), "{}", text(&out));
     assert_no_stale_resources(&files.run_id);
-    let (_, records) = supervisor::recording::read(&files.record).expect("recording reads");
+    let (_, records) = supervisor::record::file::read(&files.record).expect("recording reads");
     (summary(&files.summary), records)
 }
 

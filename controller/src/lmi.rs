@@ -77,6 +77,10 @@ fn sym_unit(n: usize, i: usize, j: usize) -> DMatrix<f64> {
 
 /// Solves the Khargonekar–Rotea SDP of the module docs for the plant's state feedback.
 ///
+/// One long function on purpose: it lays the SDP's constraint blocks out in the order of the
+/// module docs' equations (variables, H2 block, H∞ block, cone), so each block can be checked
+/// against its equation where it is written; split, the blocks would lose their shared indices.
+///
 /// # Errors
 /// [`LtiError::NoSolution`] if D11 ≠ 0, α or β is negative, or clarabel does not report the
 /// problem solved (infeasible, or numerical trouble), with its status.

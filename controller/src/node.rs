@@ -13,7 +13,7 @@ use nalgebra::DVector;
 use wire::{Command, Estimate, Measurement, N_INPUTS, SampleHeader, Tick, Truth};
 
 /// What the controller counted.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct ControllerCounters {
     /// Samples refused: wrong run token, non-finite, wrong size.
     pub rejected: u64,

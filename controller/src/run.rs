@@ -10,7 +10,7 @@ use wire::ports::{
 };
 use wire::{
     Command, Control, ControlKind, Endpoint, Estimate, ExitReason, Measurement, NodeTask, Pass,
-    Role, RunConfig, Tick, TickSchedule, Topic, Truth, WireError,
+    Role, RunDomain, Tick, TickSchedule, Topic, Truth, WireError,
 };
 
 /// The controller's ports and logic.
@@ -103,7 +103,7 @@ impl NodeTask for ControllerTask {
 pub fn run(
     logic: ControllerNode,
     node_name: &str,
-    run: &RunConfig,
+    run: &RunDomain,
     spin: Duration,
 ) -> Result<(ExitReason, ControllerCounters), WireError> {
     let ep = Endpoint::open(run, Role::Controller, node_name, spin)?;

@@ -10,7 +10,7 @@ use wire::{Command, Estimate, Measurement, N_INPUTS, SampleHeader, Tick};
 const HISTORY: usize = 16;
 
 /// What the estimator counted.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct EstimatorCounters {
     /// Ticks and measurements refused: wrong run token or non-finite.
     pub rejected: u64,

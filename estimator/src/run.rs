@@ -8,7 +8,7 @@ use wire::ports::{
     send,
 };
 use wire::{
-    Command, Endpoint, Estimate, ExitReason, Measurement, NodeTask, Pass, Role, RunConfig, Tick,
+    Command, Endpoint, Estimate, ExitReason, Measurement, NodeTask, Pass, Role, RunDomain, Tick,
     TickSchedule, Topic, WireError,
 };
 
@@ -80,7 +80,7 @@ impl NodeTask for EstimatorTask {
 /// [`WireError`] if a port cannot be opened or used.
 pub fn run(
     logic: EstimatorNode,
-    run: &RunConfig,
+    run: &RunDomain,
     spin: Duration,
 ) -> Result<(ExitReason, EstimatorCounters), WireError> {
     let ep = Endpoint::open(run, Role::Estimator, "estimator", spin)?;

@@ -69,6 +69,8 @@ pub struct R50Model {
 impl R50Model {
     /// Assembles A, B, C from the parameters, in the τ-form of docs/model.md: the rotor
     /// equations `τf·a' = …` are divided by τf (and τs) so that A and B hold plain rates.
+    /// Over 80 lines on purpose: one line per stability derivative, row by row as the
+    /// equations of docs/model.md read, so each entry can be checked against its equation.
     ///
     /// # Errors
     /// Only if the parameters were not validated (non-finite values give [`LtiError::NonFinite`]).

@@ -11,7 +11,7 @@ use wire::{Command, Measurement, SampleHeader, Tick, Truth};
 pub const MAX_SANE_COMMAND_RAD: f64 = 10.0;
 
 /// What the plant counted.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct PlantCounters {
     /// Samples refused: wrong run token, non-finite, out of range, a command from a controller
     /// id the supervisor did not start (neither active nor shadow at the latest tick), or a

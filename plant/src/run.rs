@@ -7,7 +7,7 @@ use core::time::Duration;
 use iceoryx2::prelude::EventId;
 use wire::ports::{SamplePublisher, SampleSubscriber, WakeNotifier, notify, receive_next, send};
 use wire::{
-    APPLIED_EVENT, Command, Endpoint, ExitReason, Measurement, NodeTask, Pass, Role, RunConfig,
+    APPLIED_EVENT, Command, Endpoint, ExitReason, Measurement, NodeTask, Pass, Role, RunDomain,
     Tick, TickSchedule, Topic, Truth, WireError,
 };
 
@@ -109,7 +109,7 @@ impl NodeTask for PlantTask<'_> {
 /// [`WireError`] if a port cannot be opened or used.
 pub fn run(
     logic: PlantNode,
-    run: &RunConfig,
+    run: &RunDomain,
     spin: Duration,
 ) -> Result<(ExitReason, PlantCounters), WireError> {
     let ep = Endpoint::open(run, Role::Plant, "plant", spin)?;

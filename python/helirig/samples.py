@@ -10,7 +10,7 @@ checks every size, offset, field type and type name against what the helirig bin
 import ctypes
 
 #: Version of the wire protocol (`wire::WIRE_VERSION`), the `helirig.wire_version` attribute.
-WIRE_VERSION = 3
+WIRE_VERSION = 4
 #: Capacity of the state arrays.
 MAX_STATES = 16
 #: Control inputs: lateral cyclic, longitudinal cyclic, pedal, collective (rad).
@@ -37,8 +37,6 @@ TICK_DELAY_MASK = 0xFF
 
 #: `Control.kind` values (`wire::ControlKind`).
 CONTROL_STOP = 1
-CONTROL_SHADOW = 2
-CONTROL_ACTIVATE = 3
 
 _f64 = ctypes.c_double
 _u64 = ctypes.c_uint64
@@ -155,8 +153,6 @@ class SwapRequest(_Sample):
 
     _fields_ = [
         ("kind", _u8 * KIND_LEN),
-        ("at_sim_time_s", _f64),
-        ("_reserved", _u64),
         ("command", _u8 * COMMAND_LEN),
     ]
 

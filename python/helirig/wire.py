@@ -63,7 +63,7 @@ def ready_event_id(role: str) -> int:
 
 
 def prefix(run_id: str) -> str:
-    """The run's iceoryx2 prefix (`RunConfig::prefix`)."""
+    """The run's iceoryx2 prefix (`RunDomain::prefix`)."""
     return f"helirig_{run_id}_"
 
 

@@ -2,9 +2,9 @@
 //! structs, the same noise draws, in the tick order of docs/design.md. It is the yardstick the
 //! multi-process rig must match, and the fast path of `compare`.
 
+use crate::config::setup::{Setup, SetupError};
 use crate::guidance::VehiclePose;
 use crate::record::{N_STATES, TickRecord};
-use crate::setup::{Setup, SetupError};
 use controller::{DiscreteController, Kind, Measurement};
 use nalgebra::DVector;
 

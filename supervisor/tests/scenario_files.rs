@@ -5,7 +5,7 @@ use supervisor::{Scenario, ScenarioError};
 
 #[test]
 fn shipped_scenarios_load_with_the_paper_defaults() {
-    for (name, _) in supervisor::scenario::SHIPPED {
+    for (name, _) in supervisor::config::scenario::SHIPPED {
         let (s, shown) = Scenario::load(name).expect("shipped scenario loads");
         assert!(shown.contains(name));
         assert_eq!(s.ts_s(), 0.01);

@@ -137,7 +137,7 @@ pub fn summary(path: &std::path::Path) -> serde_json::Value {
 
 /// Asserts that iceoryx2's own listing shows no node and no service of the run.
 pub fn assert_no_stale_resources(run_id: &str) {
-    let run = wire::RunConfig::new(wire::RunId::new(run_id).expect("run id"));
+    let run = wire::RunDomain::new(wire::RunId::new(run_id).expect("run id"));
     let census = run.node_census().expect("node listing");
     assert_eq!(
         (census.alive, census.dead),
@@ -160,7 +160,7 @@ pub fn assert_no_stale_resources(run_id: &str) {
 /// segment, which iceoryx2 never removes by itself (the supervisor removes it through iceoryx2
 /// when no node is left). Only looked at here, never removed by hand.
 pub fn shared_memory_of(run_id: &str) -> Vec<String> {
-    let prefix = wire::RunConfig::new(wire::RunId::new(run_id).expect("run id")).prefix();
+    let prefix = wire::RunDomain::new(wire::RunId::new(run_id).expect("run id")).prefix();
     std::fs::read_dir("/dev/shm")
         .map(|d| {
             d.filter_map(|e| e.ok()?.file_name().into_string().ok())

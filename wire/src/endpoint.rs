@@ -12,7 +12,7 @@ use iceoryx2::port::subscriber::Subscriber;
 use crate::error::WireError;
 use crate::names::{Role, ServiceNames};
 use crate::ports::{self, EventService, Transport, WireSample};
-use crate::run::RunConfig;
+use crate::run::RunDomain;
 use crate::wake::Waiter;
 
 /// Why a node loop ended.
@@ -44,7 +44,7 @@ impl Endpoint {
     /// # Errors
     /// [`WireError`] naming the node or service that failed.
     pub fn open(
-        run: &RunConfig,
+        run: &RunDomain,
         role: Role,
         node_name: &str,
         spin: Duration,

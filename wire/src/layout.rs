@@ -101,10 +101,7 @@ pub fn samples() -> Vec<SampleLayout> {
             "Control",
             fields!(Control: header, from_tick, kind, controller_id),
         ),
-        sample::<SwapRequest>(
-            "SwapRequest",
-            fields!(SwapRequest: kind, at_sim_time_s, _reserved, command),
-        ),
+        sample::<SwapRequest>("SwapRequest", fields!(SwapRequest: kind, command)),
         sample::<SwapResponse>(
             "SwapResponse",
             fields!(SwapResponse: tick, from_kind, to_kind, reason, ok, _reserved),

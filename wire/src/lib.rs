@@ -23,7 +23,7 @@ pub use error::WireError;
 pub use names::{APPLIED_EVENT, READY_BASE, Role, ServiceNames, Topic};
 pub use orphans::remove_empty_node_dirs;
 pub use ports::{Transport, WireSample};
-pub use run::{DomainState, NodeCensus, RunConfig, RunId, TOKEN_ENV, token_from_env};
+pub use run::{DomainState, NodeCensus, RunDomain, RunId, TOKEN_ENV, token_from_env};
 pub use samples::*;
 pub use task::{NodeTask, Pass, run_task};
 pub use wake::Waiter;

@@ -27,7 +27,7 @@ use iceoryx2::service::port_factory::{event, publish_subscribe, request_response
 
 use crate::error::WireError;
 use crate::names::{Role, ServiceNames, Topic};
-use crate::run::RunConfig;
+use crate::run::RunDomain;
 use crate::samples::{
     Command, Control, Estimate, Measurement, SwapRequest, SwapResponse, Tick, Truth, WIRE_VERSION,
 };
@@ -183,7 +183,7 @@ fn version_mismatch(
 /// iceoryx2's SIGINT/SIGTERM handler is left on (default): it records the signal instead of
 /// terminating, so the node's loop must check [`termination_requested`] (WaitSet loops return
 /// `WaitSetRunResult::TerminationRequest` / `Interrupt` by themselves).
-pub fn create_node(run: &RunConfig, name: &str) -> Result<Node<Transport>, WireError> {
+pub fn create_node(run: &RunDomain, name: &str) -> Result<Node<Transport>, WireError> {
     let config = run.iceoryx2_config()?;
     let node_err = |reason: String| WireError::Node {
         node: name.to_string(),

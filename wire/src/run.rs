@@ -96,15 +96,17 @@ impl FromStr for RunId {
     }
 }
 
-/// Everything a process needs to join a run; passed to children as one CLI argument
-/// (`--run <RunConfig>`, see [`RunConfig::to_arg`] / [`FromStr`]).
+/// A run's iceoryx2 domain: everything a process needs to join the run (its id, hence its
+/// prefix), its node census and its cleanup. Passed to children as one CLI argument
+/// (`--run <ID>`, see [`RunDomain::to_arg`] / [`FromStr`]). Not to be confused with the run's
+/// configuration (what to fly), which is the supervisor's `RunConfig`.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct RunConfig {
+pub struct RunDomain {
     /// The run's id.
     pub run_id: RunId,
 }
 
-impl RunConfig {
+impl RunDomain {
     /// A config for `run_id`.
     pub fn new(run_id: RunId) -> Self {
         Self { run_id }
@@ -120,7 +122,7 @@ impl RunConfig {
         format!("helirig_{}_", self.run_id)
     }
 
-    /// The CLI form (the run id); parse it back with `str::parse::<RunConfig>()`.
+    /// The CLI form (the run id); parse it back with `str::parse::<RunDomain>()`.
     pub fn to_arg(&self) -> String {
         self.run_id.to_string()
     }
@@ -241,12 +243,12 @@ impl RunConfig {
     /// Ends the run's iceoryx2 domain: cleans dead nodes, and, when no node of the run is left,
     /// removes the domain's management segment, which iceoryx2 creates per prefix and never
     /// removes by itself. Returns whether the segment was removed (false while a node is alive,
-    /// or when there was none); [`RunConfig::close_domain_state`] tells the two apart.
+    /// or when there was none); [`RunDomain::close_domain_state`] tells the two apart.
     pub fn close_domain(&self) -> Result<bool, WireError> {
         Ok(self.close_domain_state()? == DomainState::Removed)
     }
 
-    /// [`RunConfig::close_domain`], saying what it found.
+    /// [`RunDomain::close_domain`], saying what it found.
     pub fn close_domain_state(&self) -> Result<DomainState, WireError> {
         let (dead_removed, already_cleaned) = self.clean_dead()?;
         let orphans_removed = self.remove_orphans()?;
@@ -295,13 +297,13 @@ impl RunConfig {
     }
 }
 
-impl fmt::Display for RunConfig {
+impl fmt::Display for RunDomain {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.to_arg())
     }
 }
 
-impl FromStr for RunConfig {
+impl FromStr for RunDomain {
     type Err = WireError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Ok(Self::new(RunId::new(s)?))
@@ -319,7 +321,7 @@ pub fn service_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(Config::default().global.service_dir().as_str())
 }
 
-/// What [`RunConfig::close_domain_state`] found.
+/// What [`RunDomain::close_domain_state`] found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DomainState {
     /// No node is left, and something was removed now: dead nodes, orphaned node files,
@@ -332,7 +334,7 @@ pub enum DomainState {
     NodesLeft(NodeCensus),
 }
 
-/// Node counts of one run, from [`RunConfig::node_census`].
+/// Node counts of one run, from [`RunDomain::node_census`].
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct NodeCensus {
     /// Nodes whose process is alive.

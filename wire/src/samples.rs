@@ -7,7 +7,7 @@ use iceoryx2::prelude::ZeroCopySend;
 
 /// Version of the wire protocol. Bump it whenever a sample's layout or meaning changes; it is
 /// stored as the `helirig.wire_version` attribute of every service and checked on open.
-pub const WIRE_VERSION: u32 = 3;
+pub const WIRE_VERSION: u32 = 4;
 // Version 2: `Tick::shadow_controller_id` (was reserved), fault flags and delay in `Tick::flags`.
 // Version 3: `SwapRequest::command` (a controller program to swap to).
 
@@ -373,12 +373,9 @@ impl Command {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u32)]
 pub enum ControlKind {
-    /// Finish the current tick and exit.
+    /// Finish the current tick and exit. (Shadow and activation need no order: the Tick names
+    /// the active and the shadow controller id of every tick.)
     Stop = 1,
-    /// Publish commands in shadow (not applied) from `Control::from_tick`.
-    Shadow = 2,
-    /// The controller becomes active at `Control::from_tick`.
-    Activate = 3,
 }
 
 impl ControlKind {
@@ -386,8 +383,6 @@ impl ControlKind {
     pub fn from_u32(value: u32) -> Option<Self> {
         match value {
             1 => Some(Self::Stop),
-            2 => Some(Self::Shadow),
-            3 => Some(Self::Activate),
             _ => None,
         }
     }
@@ -442,10 +437,6 @@ impl Control {
 pub struct SwapRequest {
     /// Target controller kind, NUL-padded (`"lqi"`, `"lqgi"`, `"h2"`, `"hinf"`, `"mixed"`).
     pub kind: [u8; KIND_LEN],
-    /// Requested simulated time of the swap, s; negative means as soon as possible.
-    pub at_sim_time_s: f64,
-    /// Reserved, zero.
-    pub _reserved: u64,
     /// A controller program's command line, NUL-padded (when `kind` is empty): the words,
     /// shell-quoted where needed (`python3 "my law.py" --gain 2`).
     pub command: [u8; COMMAND_LEN],
@@ -457,8 +448,6 @@ impl SwapRequest {
     pub fn new(kind: &str) -> Self {
         Self {
             kind: encode_fixed_str(kind),
-            at_sim_time_s: -1.0,
-            _reserved: 0,
             command: [0; COMMAND_LEN],
         }
     }
@@ -481,9 +470,9 @@ impl SwapRequest {
         Some(decode_fixed_str(&self.command)).filter(|c| !c.is_empty())
     }
 
-    /// True if every floating-point field is finite.
+    /// True (no floating-point fields); present for uniformity.
     pub fn is_finite(&self) -> bool {
-        self.at_sim_time_s.is_finite()
+        true
     }
 }
 
@@ -550,7 +539,7 @@ pub const COMMAND_SIZE: usize = 112;
 /// Size of [`Control`], bytes.
 pub const CONTROL_SIZE: usize = 48;
 /// Size of [`SwapRequest`], bytes.
-pub const SWAP_REQUEST_SIZE: usize = 32 + COMMAND_LEN;
+pub const SWAP_REQUEST_SIZE: usize = KIND_LEN + COMMAND_LEN;
 /// Size of [`SwapResponse`], bytes.
 pub const SWAP_RESPONSE_SIZE: usize = 144;
 
@@ -571,6 +560,7 @@ const _: () = {
     assert!(align_of::<Estimate>() == 8);
     assert!(align_of::<Command>() == 8);
     assert!(align_of::<Control>() == 8);
-    assert!(align_of::<SwapRequest>() == 8);
+    // Bytes only (a name and a command line).
+    assert!(align_of::<SwapRequest>() == 1);
     assert!(align_of::<SwapResponse>() == 8);
 };

@@ -10,11 +10,11 @@ use crate::*;
 
 /// A run unique to this test process and test name; its domain is closed when the test ends
 /// (declared before the test's nodes, it is dropped after them).
-struct TestRun(RunConfig);
+struct TestRun(RunDomain);
 
 impl core::ops::Deref for TestRun {
-    type Target = RunConfig;
-    fn deref(&self) -> &RunConfig {
+    type Target = RunDomain;
+    fn deref(&self) -> &RunDomain {
         &self.0
     }
 }
@@ -28,7 +28,7 @@ impl Drop for TestRun {
 }
 
 fn test_run(name: &str) -> TestRun {
-    TestRun(RunConfig::new(
+    TestRun(RunDomain::new(
         RunId::new(&format!("t{}-{name}", std::process::id())).unwrap(),
     ))
 }
@@ -48,7 +48,7 @@ fn sizes_and_alignment_are_fixed() {
     assert_eq!(size_of::<Estimate>(), 320);
     assert_eq!(size_of::<Command>(), 112);
     assert_eq!(size_of::<Control>(), 48);
-    assert_eq!(size_of::<SwapRequest>(), 288);
+    assert_eq!(size_of::<SwapRequest>(), 272);
     assert_eq!(size_of::<SwapResponse>(), 144);
     assert_eq!(align_of::<Estimate>(), 8);
     assert_eq!((MAX_STATES, N_INPUTS, N_OUTPUTS), (16, 4, 3));
@@ -72,10 +72,10 @@ fn service_names_unique_within_and_across_runs() {
 
 #[test]
 fn run_config_round_trips_through_cli_arg() {
-    let run = RunConfig::generate();
-    let parsed: RunConfig = run.to_arg().parse().unwrap();
+    let run = RunDomain::generate();
+    let parsed: RunDomain = run.to_arg().parse().unwrap();
     assert_eq!(parsed, run);
-    assert_ne!(RunConfig::generate().prefix(), "");
+    assert_ne!(RunDomain::generate().prefix(), "");
     assert!(RunId::new("Bad Id").is_err());
     assert!(RunId::new("").is_err());
     assert!(RunId::new(&"x".repeat(33)).is_err());

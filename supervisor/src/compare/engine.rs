@@ -2,13 +2,13 @@
 //! back from the run's `--record` file) or the loop in one process; the metrics of every run and
 //! the figure traces of the first seed's.
 
-use super::trace::Trace;
+use super::series::Trace;
 use super::{Campaign, Engine, RunKey, RunResult, Shard};
+use crate::commands::run::{self as launch, LaunchError, RunRequest};
+use crate::config::setup::{Setup, SetupError};
 use crate::findings::{RunMetrics, Stage};
-use crate::launch::{self, LaunchError, RunRequest};
 use crate::record::TickRecord;
-use crate::recording::{self, RecordingError};
-use crate::setup::{Setup, SetupError};
+use crate::record::file::{self as record_file, RecordingError};
 use controller::{DiscreteController, Kind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -119,7 +119,7 @@ impl Pool<'_> {
             run: describe(key),
             source: Box::new(e),
         });
-        let read = flown.and_then(|_| Ok(recording::read(&file)?));
+        let read = flown.and_then(|_| Ok(record_file::read(&file)?));
         // The file is scratch: the records are all that is kept of it.
         let _ = std::fs::remove_file(&file);
         Ok(read?.1)

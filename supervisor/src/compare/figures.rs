@@ -4,7 +4,7 @@
 //! paper's Fig. 12), and the seed spread of every metric. Drawn from the first seed's traces and
 //! the report; written as PNG and SVG by the `plots` crate.
 
-use super::trace::Trace;
+use super::series::Trace;
 use super::{Report, RunResult};
 use crate::findings::Stage;
 use controller::Kind;
@@ -245,7 +245,7 @@ fn spread_panel(title: &str, y_label: &str, designs: &[(Kind, Vec<f64>)]) -> Pan
             width: 4,
             points: values.iter().map(|v| (x, *v)).collect(),
         });
-        if let Some(s) = crate::findings::stats::Spread::of(values) {
+        if let Some(s) = crate::findings::spread::Spread::of(values) {
             p.intervals.push(Interval {
                 x,
                 mean: s.mean,

@@ -9,12 +9,12 @@ pub mod engine;
 pub mod figures;
 pub mod markdown;
 pub mod report;
+pub mod series;
 pub mod shard;
 pub mod table;
-pub mod trace;
 
+use crate::config::setup::RunConfig;
 use crate::findings::{RunMetrics, Stage};
-use crate::setup::RunConfig;
 use crate::trajectory::Frame;
 use controller::Kind;
 use serde::{Deserialize, Serialize};
@@ -81,7 +81,7 @@ pub struct RunResult {
     /// Its metrics.
     pub metrics: RunMetrics,
     /// The decimated time series, for the figures (first seed only).
-    pub trace: Option<trace::Trace>,
+    pub trace: Option<series::Trace>,
 }
 
 impl Campaign {

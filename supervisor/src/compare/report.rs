@@ -5,7 +5,7 @@
 
 use super::{Campaign, RunResult};
 use crate::findings::metrics::{DEFINITIONS, RunMetrics};
-use crate::findings::stats::Spread;
+use crate::findings::spread::Spread;
 use crate::findings::{FindingRow, SeedFlights, Stage, judge, judge::Verdict};
 use controller::Kind;
 use serde::{Deserialize, Serialize};

@@ -4,7 +4,7 @@
 
 use super::Report;
 use crate::findings::judge::{FindingRow, QuantityRow};
-use crate::findings::stats::Spread;
+use crate::findings::spread::Spread;
 use crate::findings::{Stage, metrics::definition};
 use std::fmt::Write as _;
 

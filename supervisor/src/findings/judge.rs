@@ -4,7 +4,7 @@
 use super::SeedFlights;
 use super::claims::{FINDINGS, Finding};
 use super::metrics::definition;
-use super::stats::Spread;
+use super::spread::Spread;
 use controller::Kind;
 use serde::{Deserialize, Serialize};
 

@@ -7,7 +7,7 @@ pub mod claims;
 pub mod judge;
 pub mod metrics;
 pub mod segments;
-pub mod stats;
+pub mod spread;
 
 use controller::Kind;
 use serde::{Deserialize, Serialize};

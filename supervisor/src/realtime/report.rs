@@ -4,7 +4,7 @@
 
 use super::{GRANT_HINT, Granted, KernelInfo, ThreadCounters, kernel};
 use crate::rig::RigOptions;
-use crate::rig::children::NodeExit;
+use crate::rig::process::NodeExit;
 use serde::{Deserialize, Serialize};
 
 /// The clock thread while it runs the tick loop.
@@ -108,12 +108,11 @@ pub struct RealtimeSummary {
 }
 
 impl RealtimeSummary {
-    /// From the clock's report and the nodes' exit counters.
+    /// From the clock's report and the nodes' exit reports.
     pub fn of(clock: &ClockReport, nodes: &[NodeExit]) -> Self {
-        let reported = nodes.iter().filter_map(|n| {
-            let v = n.counters.as_ref()?.get("realtime")?;
-            serde_json::from_value::<Granted>(v.clone()).ok()
-        });
+        let reported = nodes
+            .iter()
+            .filter_map(|n| n.report.as_ref()?.realtime.clone());
         Self {
             requested: clock.requested,
             kernel: clock.kernel.clone(),
@@ -175,23 +174,30 @@ mod tests {
             tick_loop: ThreadCounters::default(),
             steal_ms: Some(0.0),
         };
-        let plant = serde_json::json!({
+        // The line a plant prints at exit, parsed as the supervisor parses it.
+        let line = serde_json::json!({
             "node": "plant",
+            "rejected": 0,
+            "held": 2,
             "realtime": granted("plant", Policy::Fifo, 50),
-        });
+        })
+        .to_string();
+        let plant: crate::summary::nodes::NodeReport =
+            serde_json::from_str(&line).expect("a report");
+        assert_eq!(plant.counters.get("held"), Some(&serde_json::json!(2)));
         let exits = [
             NodeExit {
                 name: "plant".into(),
                 status: None,
                 killed: false,
-                counters: Some(plant),
+                report: Some(plant),
             },
             // Killed before it could print its counters: nothing to report.
             NodeExit {
                 name: "estimator".into(),
                 status: None,
                 killed: true,
-                counters: None,
+                report: None,
             },
         ];
         let s = RealtimeSummary::of(&clock, &exits);

@@ -2,8 +2,9 @@
 //! active controller (built in, or an external program), and controllers being retired after a
 //! swap. Every exit is kept as a [`NodeExit`] for the summary.
 
-use super::children::{self, NodeExit, NodeProcess};
+use super::process::{self, NodeExit, NodeProcess};
 use super::{EXIT_GRACE, READY_TIMEOUT, RigError, RigOptions};
+use crate::config::setup::Setup;
 use controller::Kind;
 use controller::runtime::Measurement as Source;
 use iceoryx2::node::Node;
@@ -114,7 +115,7 @@ pub fn spawn_controller(
             if bumpless {
                 args.push("--bumpless".into());
             }
-            children::spawn(&opts.exe, &name, &args, opts.run_token)
+            process::spawn(&opts.exe, &name, &args, opts.run_token)
         }
         Launch::External(cmd) | Launch::Named(_, cmd) => {
             let (program, rest) = cmd.split_first().ok_or_else(|| RigError::Spawn {
@@ -133,7 +134,7 @@ pub fn spawn_controller(
             } else {
                 &[]
             };
-            children::spawn_with_env(
+            process::spawn_with_env(
                 std::path::Path::new(program),
                 &name,
                 &args,
@@ -145,17 +146,68 @@ pub fn spawn_controller(
     spawned.map_err(|source| RigError::Spawn { name, source })
 }
 
+/// The controller a flight starts with, and what it measures: the scenario's named program,
+/// its external command, or its built-in kind.
+pub(crate) fn first_controller(setup: &Setup) -> (Launch, Source) {
+    let cfg = &setup.config;
+    let named = cfg
+        .controller
+        .named
+        .as_ref()
+        .and_then(|n| Some((n, cfg.controllers.get(n)?)));
+    match (&cfg.controller.command, named) {
+        (_, Some((name, c))) => (Launch::Named(name.clone(), c.command.clone()), c.measures),
+        // An external controller is assumed to use the true state (see README).
+        (Some(cmd), None) => (Launch::External(cmd.clone()), Source::TrueState),
+        (None, None) => {
+            let kind = cfg.controller.kind;
+            let source = setup
+                .design(kind)
+                .map_or(Source::TrueState, |d| d.form.measurement);
+            (Launch::Builtin(kind), source)
+        }
+    }
+}
+
 impl Crew {
-    /// A crew whose first controller has id 1.
-    pub fn new(plant: NodeProcess, estimator: NodeProcess, active: ActiveController) -> Self {
-        Self {
+    /// Starts the plant, the estimator and the first controller (id 1, `first`); `spins` are
+    /// the plant's and the other nodes' polling windows.
+    ///
+    /// # Errors
+    /// [`RigError::Spawn`] naming the node that could not be started.
+    pub(crate) fn launch(
+        opts: &RigOptions,
+        config_json: &str,
+        (plant_spin, spin): (Duration, Duration),
+        (launch, source): (Launch, Source),
+    ) -> Result<Self, RigError> {
+        let spawn = |name: &str, args: &[String]| {
+            process::spawn(&opts.exe, name, args, opts.run_token).map_err(|source| {
+                RigError::Spawn {
+                    name: name.into(),
+                    source,
+                }
+            })
+        };
+        let plant = spawn("plant", &node_args("plant", opts, config_json, plant_spin))?;
+        let estimator = spawn(
+            "estimator",
+            &node_args("estimator", opts, config_json, spin),
+        )?;
+        let controller = spawn_controller(&launch, 1, false, opts, config_json, spin)?;
+        Ok(Self {
             plant: Some(plant),
             estimator: Some(estimator),
-            active,
+            active: ActiveController {
+                id: 1,
+                launch,
+                source,
+                process: Some(controller),
+            },
             retiring: Vec::new(),
             exits: Vec::new(),
             next_id: 2,
-        }
+        })
     }
 
     /// A fresh controller id.

@@ -1,25 +1,29 @@
-//! The supervisor's state during the tick loop, and what it does between two ticks: notice dead
-//! nodes (waitpid every tick, iceoryx2 dead-node cleanup), inject faults, restart nodes per the
-//! policy, and — in lockstep — wait until everything the tick must produce is in, so a run
-//! stays deterministic. The swap side is in `swapping.rs`.
+//! The supervisor's state during the tick loop, and its one way of waiting: [`Flight::wait_for`]
+//! takes in every sample and readiness event while it waits for a condition (a node up, a
+//! lockstep tick complete, the last Truth after the stop order). Deaths and restarts are in
+//! `deaths.rs`, faults in `faults.rs`, the swap side in `swap/shadow.rs`, the tick loop and
+//! its stop order in `ticks.rs`.
 
-use super::children::{self, NodeProcess};
-use super::crew::{self, Crew};
-use super::keys::Keys;
-use super::recorder::Recorder;
-use super::remote::SwapServer;
+use super::crew::Crew;
+use super::deaths::Restarts;
+use super::intake::Intake;
+use super::swap::keys::Keys;
+use super::swap::remote::SwapServer;
 use super::swap::{Swap, SwapOrder};
-use super::{LOCKSTEP_TICK_TIMEOUT, READY_TIMEOUT, RigError, RigOptions, RigOutput, Wakes};
-use crate::plan::{FaultKind, FaultNode};
-use crate::setup::Setup;
+use super::wiring::{SupervisorPorts, Wakes};
+use super::{LOCKSTEP_TICK_TIMEOUT, READY_TIMEOUT, RigError, RigOptions, RigOutput};
+use crate::config::setup::Setup;
 use crate::summary::SwapSummary;
 use controller::runtime::Measurement as Source;
-use iceoryx2::port::publisher::Publisher;
 use iceoryx2::prelude::EventId;
-use std::collections::{HashMap, HashSet, VecDeque};
+use std::collections::{HashSet, VecDeque};
 use std::time::{Duration, Instant};
-use wire::ports::{Transport, notify, send};
-use wire::{APPLIED_EVENT, Command, Control, Role, SampleHeader, Topic, Waiter};
+use wire::ports::SamplePublisher;
+use wire::{APPLIED_EVENT, Command, Control, Role, Waiter};
+
+/// One slice of every wait: how long the supervisor blocks on its wake event before it looks at
+/// its processes (and, where the wait allows it, at signals) again.
+pub(crate) const WAIT_SLICE: Duration = Duration::from_millis(50);
 
 /// The flight's mutable state.
 pub(crate) struct Flight<'a> {
@@ -27,20 +31,23 @@ pub(crate) struct Flight<'a> {
     pub(crate) opts: &'a RigOptions,
     pub(crate) config_json: String,
     pub(crate) spin: Duration,
-    pub(crate) controls: Publisher<Transport, Control, ()>,
-    pub(crate) injector: Publisher<Transport, Command, ()>,
-    pub(crate) recorder: Recorder,
+    pub(crate) controls: SamplePublisher<Control>,
+    pub(crate) injector: SamplePublisher<Command>,
+    pub(crate) intake: Intake,
     pub(crate) waiter: Waiter,
     pub(crate) wakes: Wakes,
     pub(crate) crew: Crew,
     pub(crate) server: Option<SwapServer>,
+    /// Swap orders waiting for the current swap to end.
     pub(crate) queue: VecDeque<SwapOrder>,
+    /// The swap under way.
     pub(crate) swap: Option<Swap>,
+    /// Every swap attempted.
     pub(crate) swaps: Vec<SwapSummary>,
-    pub(crate) restarts: u64,
-    pub(crate) attempts: HashMap<Role, u32>,
-    pub(crate) due: Vec<(Role, u64)>,
+    pub(crate) restarts: Restarts,
+    /// Why the run ended early, if a death ended it.
     pub(crate) fatal: Option<String>,
+    /// Readiness events seen (a restarted or swapped-in node's tells it is up).
     pub(crate) ready_seen: HashSet<EventId>,
     pub(crate) lockstep_timeouts: u64,
     /// Key presses in the supervisor's terminal, if read.
@@ -51,15 +58,70 @@ pub(crate) struct Flight<'a> {
 
 pub(crate) type Out<'o> = &'o mut dyn FnMut(RigOutput<'_>);
 
-fn status_text(p: &mut NodeProcess) -> String {
-    // Give the stderr forwarder a moment to take in the last line.
-    std::thread::sleep(Duration::from_millis(5));
-    let status = p
-        .exited()
-        .map_or_else(|| "running".to_owned(), |s| s.to_string());
-    match p.last_error() {
-        Some(e) => format!("{status}: {e}"),
-        None => status,
+/// How a [`Flight::wait_for`] ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum WaitEnd {
+    /// The condition held.
+    Done,
+    /// `give_up` said so (a process the wait depends on exited).
+    GaveUp,
+    /// The wait's timeout passed.
+    TimedOut,
+    /// A slice ended early: a signal (only where the wait ends on one).
+    Interrupted,
+}
+
+/// The bounds of one [`Flight::wait_for`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WaitLimits {
+    pub(crate) timeout: Duration,
+    /// End at a signal (the tick loop then sees it) instead of waiting on.
+    pub(crate) end_on_signal: bool,
+}
+
+impl<'a> Flight<'a> {
+    /// The flight of `crew` on the supervisor's `ports` (all but the tick publisher, which the
+    /// tick loop owns), with the readiness events already seen.
+    pub(crate) fn new(
+        setup: &'a Setup,
+        opts: &'a RigOptions,
+        (config_json, spin): (String, Duration),
+        ports: SupervisorPorts,
+        crew: Crew,
+        ready_seen: HashSet<EventId>,
+    ) -> (Self, SamplePublisher<wire::Tick>) {
+        let SupervisorPorts {
+            ticks,
+            controls,
+            injector,
+            intake,
+            waiter,
+            wakes,
+            server,
+        } = ports;
+        let flight = Self {
+            setup,
+            opts,
+            config_json,
+            spin,
+            controls,
+            injector,
+            intake,
+            waiter,
+            wakes,
+            crew,
+            server,
+            queue: VecDeque::new(),
+            swap: None,
+            swaps: Vec::new(),
+            restarts: Restarts::default(),
+            fatal: None,
+            ready_seen,
+            lockstep_timeouts: 0,
+            keys: if opts.keys { Keys::from_stdin() } else { None },
+            stop_key: false,
+        };
+        (flight, ticks)
     }
 }
 
@@ -69,7 +131,7 @@ impl Flight<'_> {
     }
 
     pub(crate) fn event(&self, out: Out<'_>, k: u64, text: &str) {
-        crate::progress::note(&format!("helirig: tick {k}: {text}"));
+        crate::summary::progress::note(&format!("helirig: tick {k}: {text}"));
         out(RigOutput::Event {
             sim_time_s: k as f64 * self.ts(),
             tick: k,
@@ -83,202 +145,68 @@ impl Flight<'_> {
         }
     }
 
-    /// Notices dead processes (non-blocking waitpid) and acts: a dead plant ends the run, a
-    /// dead estimator or controller is restarted per the policy, a dead shadow fails its swap.
-    pub(crate) fn handle_deaths(&mut self, k: u64, out: Out<'_>) {
-        if let Some(p) = self.crew.plant.as_mut()
-            && p.exited().is_some()
-        {
-            let why = status_text(p);
-            if let Some(p) = self.crew.plant.take() {
-                self.crew.exits.push(p.reap(super::EXIT_GRACE));
+    /// Waits in slices of [`WAIT_SLICE`], taking in every sample and readiness event, until
+    /// `done(intake, ids)` holds for what has come in (`ids`: the events of this slice),
+    /// `give_up(self)` says the process waited for is gone, or `limits` end it.
+    ///
+    /// # Errors
+    /// [`RigError`] if the wake event or a subscription fails.
+    pub(crate) fn wait_for(
+        &mut self,
+        limits: WaitLimits,
+        out: Out<'_>,
+        mut done: impl FnMut(&Intake, &HashSet<EventId>, &[EventId]) -> bool,
+        mut give_up: impl FnMut(&mut Self) -> bool,
+    ) -> Result<WaitEnd, RigError> {
+        let started = Instant::now();
+        loop {
+            let slice_started = Instant::now();
+            let (intake, seen) = (&mut self.intake, &mut self.ready_seen);
+            let finished = self.waiter.wait_events(
+                WAIT_SLICE,
+                |ids: &[EventId]| -> Result<bool, RigError> {
+                    seen.extend(ids.iter().copied());
+                    intake.drain(out)?;
+                    Ok(done(intake, seen, ids))
+                },
+            )?;
+            if finished {
+                return Ok(WaitEnd::Done);
             }
-            self.cleanup();
-            let msg = format!("plant died at tick {k} ({why}); the run cannot go on");
-            self.event(out, k, &msg);
-            self.fatal = Some(msg);
-            return;
-        }
-        if let Some(p) = self.crew.estimator.as_mut()
-            && p.exited().is_some()
-        {
-            let why = status_text(p);
-            if let Some(p) = self.crew.estimator.take() {
-                self.crew.exits.push(p.reap(super::EXIT_GRACE));
+            if give_up(self) {
+                return Ok(WaitEnd::GaveUp);
             }
-            self.cleanup();
-            self.event(out, k, &format!("estimator died ({why})"));
-            self.schedule_restart(Role::Estimator, k, out);
-        }
-        if let Some(p) = self.crew.active.process.as_mut()
-            && p.exited().is_some()
-        {
-            let why = status_text(p);
-            if let Some(p) = self.crew.active.process.take() {
-                self.crew.exits.push(p.reap(super::EXIT_GRACE));
+            if started.elapsed() >= limits.timeout {
+                return Ok(WaitEnd::TimedOut);
             }
-            self.cleanup();
-            let id = self.crew.active.id;
-            self.event(out, k, &format!("controller-{id} died ({why})"));
-            self.schedule_restart(Role::Controller, k, out);
-        }
-        if let Some(sw) = self.swap.as_mut()
-            && let Some(p) = sw.process.as_mut()
-            && p.exited().is_some()
-        {
-            let why = status_text(p);
-            self.fail_swap(k, &format!("the new controller exited ({why})"), out);
+            // A slice that ended before its time without its condition: a signal woke it.
+            if limits.end_on_signal && slice_started.elapsed() < WAIT_SLICE * 4 / 5 {
+                return Ok(WaitEnd::Interrupted);
+            }
         }
     }
 
-    fn schedule_restart(&mut self, role: Role, k: u64, out: Out<'_>) {
-        let policy = self.setup.config.restart;
-        let used = self.attempts.entry(role).or_insert(0);
-        if *used >= policy.attempts {
-            let msg = format!(
-                "{} died at tick {k} and its {} restart attempt(s) are used up",
-                role.as_str(),
-                policy.attempts
-            );
-            self.event(out, k, &msg);
-            self.fatal = Some(msg);
-            return;
-        }
-        *used += 1;
-        self.due.push((role, k + policy.backoff_ticks));
-    }
-
-    /// SIGKILLs the nodes a `kill` fault names for tick `k`; the death is then handled at once.
-    pub(crate) fn kill_faults(&mut self, k: u64, out: Out<'_>) {
-        let ts = self.ts();
-        if self
-            .setup
-            .config
-            .faults
-            .iter()
-            .any(|f| f.kind == FaultKind::Abort && f.start_tick(ts) == k)
-        {
-            // The fault asked for: die as an abort does, with nothing cleaned up.
-            eprintln!("fault: the supervisor aborts at tick {k}");
-            std::process::abort();
-        }
-        let kills: Vec<FaultNode> = self
-            .setup
-            .config
-            .faults
-            .iter()
-            .filter(|f| f.kind == FaultKind::Kill && f.start_tick(ts) == k)
-            .filter_map(|f| f.kill_target())
-            .collect();
-        for target in &kills {
-            let p = match target {
-                FaultNode::Plant => self.crew.plant.as_mut(),
-                FaultNode::Estimator => self.crew.estimator.as_mut(),
-                FaultNode::Controller => self.crew.active.process.as_mut(),
-            };
-            if let Some(p) = p {
-                let name = p.name.clone();
-                p.kill();
-                self.event(out, k, &format!("fault: SIGKILL {name}"));
-            }
-        }
-        if !kills.is_empty() {
-            self.handle_deaths(k, out);
-        }
-    }
-
-    /// Starts the nodes whose restart is due at tick `k`; in lockstep waits until each is up.
-    pub(crate) fn start_restarts(&mut self, k: u64, out: Out<'_>) -> Result<(), RigError> {
-        let (now, later): (Vec<_>, Vec<_>) = self.due.drain(..).partition(|(_, at)| *at <= k);
-        self.due = later;
-        for (role, _) in now {
-            self.ready_seen.remove(&role.ready_event_id());
-            let cfg = &self.setup.config;
-            let process = match role {
-                Role::Estimator => {
-                    let args =
-                        crew::node_args("estimator", self.opts, &self.config_json, self.spin);
-                    children::spawn(&self.opts.exe, "estimator", &args, self.opts.run_token)
-                        .map_err(|source| RigError::Spawn {
-                            name: "estimator".into(),
-                            source,
-                        })?
-                }
-                _ => crew::spawn_controller(
-                    &self.crew.active.launch,
-                    self.crew.active.id,
-                    cfg.controller.bumpless,
-                    self.opts,
-                    &self.config_json,
-                    self.spin,
-                )?,
-            };
-            let name = process.name.clone();
-            match role {
-                Role::Estimator => self.crew.estimator = Some(process),
-                _ => self.crew.active.process = Some(process),
-            }
-            self.restarts += 1;
-            self.event(out, k, &format!("restarted {name}"));
-            if self.opts.lockstep {
-                self.wait_ready(role, out)?;
-            }
-        }
-        Ok(())
-    }
-
-    fn wait_ready(&mut self, role: Role, out: Out<'_>) -> Result<(), RigError> {
-        self.wait_ready_event(role, out, |f| f.crew.any_exited())
-    }
-
-    /// Waits (taking in samples meanwhile) until node `role`'s readiness event has been seen,
-    /// `gone(self)` says the process it waits for has exited, or [`READY_TIMEOUT`] passes.
+    /// Waits until node `role`'s readiness event has been seen, `gone(self)` says the process
+    /// it waits for has exited, or [`READY_TIMEOUT`] passes.
     pub(crate) fn wait_ready_event(
         &mut self,
         role: Role,
         out: Out<'_>,
-        gone: impl Fn(&mut Self) -> bool,
+        gone: impl FnMut(&mut Self) -> bool,
     ) -> Result<(), RigError> {
         let wanted = role.ready_event_id();
-        let started = Instant::now();
-        while started.elapsed() < READY_TIMEOUT {
-            let (rec, seen) = (&mut self.recorder, &mut self.ready_seen);
-            let up = self.waiter.wait_events(
-                Duration::from_millis(50),
-                |ids: &[EventId]| -> Result<bool, RigError> {
-                    seen.extend(ids.iter().copied());
-                    rec.drain(out)?;
-                    Ok(seen.contains(&wanted))
-                },
-            )?;
-            if up || gone(self) {
-                return Ok(());
-            }
-        }
-        Ok(())
-    }
-
-    /// Fault injection at tick `k`: a NaN command with the active id and the run token.
-    pub(crate) fn inject_nan(&mut self, k: u64) -> Result<(), RigError> {
-        let ts = self.ts();
-        let nan = self
-            .setup
-            .config
-            .faults
-            .iter()
-            .any(|f| f.kind == FaultKind::Nan && f.start_tick(ts) == k);
-        if nan {
-            let header = SampleHeader::new(k, k as f64 * ts, self.opts.run_token);
-            let c = Command::new(header, self.crew.active.id, [f64::NAN; wire::N_INPUTS]);
-            send(&self.injector, c)?;
-            notify(&self.wakes.plant, Topic::Command)?;
-        }
+        let limits = WaitLimits {
+            timeout: READY_TIMEOUT,
+            end_on_signal: false,
+        };
+        self.wait_for(limits, out, |_, seen, _| seen.contains(&wanted), gone)?;
         Ok(())
     }
 
     /// Lockstep: waits until tick `k` is complete — Truth k, the applied command, the estimate
     /// and the shadow's command, each only where the node that makes it is up and not cut off
-    /// by a measurement drop — or a node dies, or [`LOCKSTEP_TICK_TIMEOUT`] passes.
+    /// by a measurement drop — or a node dies, a signal comes, or [`LOCKSTEP_TICK_TIMEOUT`]
+    /// passes (counted).
     pub(crate) fn wait_lockstep(
         &mut self,
         k: u64,
@@ -298,43 +226,74 @@ impl Flight<'_> {
             .as_ref()
             .filter(|s| s.in_shadow() && fed(s.source))
             .map(|s| s.id);
-        let started = Instant::now();
         let mut was_applied = false;
-        loop {
-            let (rec, seen) = (&mut self.recorder, &mut self.ready_seen);
-            let wait_started = Instant::now();
-            let done = self.waiter.wait_events(
-                Duration::from_millis(50),
-                |ids: &[EventId]| -> Result<bool, RigError> {
-                    seen.extend(ids.iter().copied());
-                    rec.drain(out)?;
-                    was_applied |= ids.contains(&applied);
-                    Ok(rec.last_truth_tick().is_some_and(|t| t >= k)
-                        && (!expect_applied || was_applied)
-                        && (!expect_estimate
-                            || rec.assembler.newest_estimate().is_some_and(|t| t >= k))
-                        && shadow.is_none_or(|id| rec.has_command(id, k)))
-                },
-            )?;
-            if done {
-                return Ok(());
-            }
-            let shadow_died = self
+        let complete = |intake: &Intake, _: &HashSet<EventId>, ids: &[EventId]| {
+            was_applied |= ids.contains(&applied);
+            intake.last_truth_tick().is_some_and(|t| t >= k)
+                && (!expect_applied || was_applied)
+                && (!expect_estimate || intake.assembler.newest_estimate().is_some_and(|t| t >= k))
+                && shadow.is_none_or(|id| intake.has_command(id, k))
+        };
+        let someone_died = |f: &mut Self| {
+            let shadow_died = f
                 .swap
                 .as_mut()
                 .and_then(|s| s.process.as_mut())
                 .is_some_and(|p| p.exited().is_some());
-            if self.crew.any_exited() || shadow_died {
-                return Ok(());
-            }
-            if started.elapsed() >= LOCKSTEP_TICK_TIMEOUT {
-                self.lockstep_timeouts += 1;
-                return Ok(());
-            }
-            if wait_started.elapsed() < Duration::from_millis(40) {
-                // Interrupted (Ctrl-C): the tick loop checks the signal.
-                return Ok(());
-            }
+            f.crew.any_exited() || shadow_died
+        };
+        let limits = WaitLimits {
+            timeout: LOCKSTEP_TICK_TIMEOUT,
+            end_on_signal: true,
+        };
+        if self.wait_for(limits, out, complete, someone_died)? == WaitEnd::TimedOut {
+            self.lockstep_timeouts += 1;
         }
+        Ok(())
     }
+
+    /// Ends the flight: stops and reaps every process left, takes in what is still queued and
+    /// then whatever never completed, and hands out what the outcome needs (its ports close
+    /// here).
+    pub(crate) fn finish(self, out: Out<'_>) -> Result<Landed, RigError> {
+        let Flight {
+            mut intake,
+            crew,
+            mut swaps,
+            restarts,
+            fatal,
+            lockstep_timeouts,
+            ..
+        } = self;
+        let final_controller = crew.active.launch.label();
+        let node_exits = crew.finish();
+        intake.drain(out)?;
+        let rest = intake.assembler.flush();
+        intake.emit(rest, out);
+        Flight::swap_jumps(&mut swaps, &intake.flips);
+        Ok(Landed {
+            incomplete: intake.assembler.incomplete,
+            stats: std::mem::take(&mut intake.stats),
+            timing: std::mem::take(&mut intake.timing),
+            node_exits,
+            swaps,
+            restarts: restarts.count,
+            fatal,
+            lockstep_timeouts,
+            final_controller,
+        })
+    }
+}
+
+/// What a finished flight hands to its [`super::RigOutcome`].
+pub(crate) struct Landed {
+    pub(crate) stats: crate::summary::tally::TickStats,
+    pub(crate) timing: crate::summary::tally::TimingStats,
+    pub(crate) node_exits: Vec<super::process::NodeExit>,
+    pub(crate) incomplete: u64,
+    pub(crate) swaps: Vec<SwapSummary>,
+    pub(crate) restarts: u64,
+    pub(crate) fatal: Option<String>,
+    pub(crate) lockstep_timeouts: u64,
+    pub(crate) final_controller: String,
 }

@@ -3,39 +3,30 @@
 //! lockstep), draws the noise, sends the ticks, records every sample, stops and reaps the
 //! children, and removes the run's iceoryx2 resources.
 
-pub mod assemble;
-pub mod children;
+pub mod assembler;
 pub mod clock;
 pub mod crew;
+mod deaths;
 pub mod faults;
 mod flight;
-pub mod keys;
-mod recorder;
-pub mod remote;
+mod intake;
+pub mod process;
 pub mod swap;
-mod swapping;
 mod ticks;
+mod wiring;
 
+use crate::config::setup::Setup;
+use crate::housekeeping::registry::Registration;
 use crate::record::TickRecord;
-use crate::setup::Setup;
 use crate::summary::SwapSummary;
-use assemble::Assembler;
-use children::NodeExit;
-use controller::runtime::Measurement as Source;
-use crew::{ActiveController, Crew, Launch, node_args, spawn_controller};
+use crew::Crew;
 use flight::Flight;
-use iceoryx2::port::notifier::Notifier;
-use iceoryx2::prelude::EventId;
-use recorder::Recorder;
-use remote::SwapServer;
-use std::collections::{HashMap, VecDeque};
+use process::NodeExit;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
-use wire::ports::{self, RECORDER_SUBSCRIBER_BUFFER, Transport, notify, send};
-use wire::{
-    Command, Control, Estimate, Measurement, Role, SampleHeader, ServiceNames, TICK_FLAG_LOCKSTEP,
-    TICK_FLAG_STOP, Tick, Topic, Truth, Waiter, WireError,
-};
+use wire::WireError;
+use wire::ports;
+use wiring::SupervisorPorts;
 
 /// How long the nodes have to open their ports (debug builds start slowly).
 pub const READY_TIMEOUT: Duration = Duration::from_secs(30);
@@ -58,14 +49,14 @@ pub struct RigOptions {
     /// The helirig binary (the nodes are `exe node …`).
     pub exe: PathBuf,
     /// The run's isolation.
-    pub run: wire::RunConfig,
+    pub run: wire::RunDomain,
     /// The run token every sample must carry.
     pub run_token: u64,
     /// Lockstep (as fast as possible, deterministic) instead of real time.
     pub lockstep: bool,
     /// Print a live progress line on stderr.
     pub progress: bool,
-    /// Read keys from stdin during the flight (see [`keys`]).
+    /// Read keys from stdin during the flight (see [`swap::keys`]).
     pub keys: bool,
     /// Real-time scheduling of the clock thread and the nodes (real-time runs only).
     pub realtime: crate::realtime::RealtimeSettings,
@@ -98,7 +89,7 @@ pub enum RigError {
     },
     /// The run registry is not safe to use or cannot be written.
     #[error(transparent)]
-    Registry(#[from] crate::registry::RegistryError),
+    Registry(#[from] crate::housekeeping::registry::RegistryError),
     /// The run configuration could not be encoded for the nodes.
     #[error("run configuration: {0}")]
     Config(#[from] serde_json::Error),
@@ -109,9 +100,9 @@ pub enum RigError {
 pub struct RigOutcome {
     /// The tracking metrics of every finished tick (the records themselves went to the
     /// output callback as they came).
-    pub stats: crate::stats::TickStats,
+    pub stats: crate::summary::tally::TickStats,
     /// Latency, jitter and the latency's hop split, as histograms.
-    pub timing: crate::stats::TimingStats,
+    pub timing: crate::summary::tally::TimingStats,
     /// Ctrl-C (or SIGTERM) ended the run early.
     pub interrupted: bool,
     /// A node died and the run ended early: which and how.
@@ -152,22 +143,19 @@ pub enum RigOutput<'a> {
     },
 }
 
-pub(crate) struct Wakes {
-    pub(crate) plant: Notifier<Transport>,
-    pub(crate) estimator: Notifier<Transport>,
-    pub(crate) controller: Notifier<Transport>,
-}
-
-impl Wakes {
-    fn all(&self, topic: Topic) -> Result<(), WireError> {
-        for n in [&self.plant, &self.estimator, &self.controller] {
-            notify(n, topic)?;
-        }
-        Ok(())
+/// The wake events' polling windows (plant, other nodes): see [`LOCKSTEP_SPIN`] and
+/// [`REAL_TIME_PLANT_SPIN`].
+fn spins(lockstep: bool) -> (Duration, Duration) {
+    if lockstep {
+        (LOCKSTEP_SPIN, LOCKSTEP_SPIN)
+    } else {
+        (REAL_TIME_PLANT_SPIN, Duration::ZERO)
     }
 }
 
-/// Flies the run: `out` sees every finished tick and every event (for live streaming).
+/// Flies the run: `out` sees every finished tick and every event (for live streaming). It
+/// reads top to bottom: register, open the ports, start the crew and wait until it is ready,
+/// fly the ticks, land (stop order, last Truth), tear down, close the domain.
 ///
 /// # Errors
 /// [`RigError`] if the run cannot start; a node dying mid-run is handled per the restart
@@ -177,111 +165,22 @@ pub fn fly(
     opts: &RigOptions,
     out: &mut dyn FnMut(RigOutput<'_>),
 ) -> Result<RigOutcome, RigError> {
-    let cfg = &setup.config;
-    let config_json = serde_json::to_string(cfg)?;
-    let spin = if opts.lockstep {
-        LOCKSTEP_SPIN
-    } else {
-        Duration::ZERO
-    };
-    let plant_spin = if opts.lockstep {
-        LOCKSTEP_SPIN
-    } else {
-        REAL_TIME_PLANT_SPIN
-    };
-    let named = cfg
-        .controller
-        .named
-        .as_ref()
-        .and_then(|n| Some((n, cfg.controllers.get(n)?)));
-    let first_launch = match (&cfg.controller.command, named) {
-        (_, Some((name, c))) => Launch::Named(name.clone(), c.command.clone()),
-        (Some(cmd), None) => Launch::External(cmd.clone()),
-        (None, None) => Launch::Builtin(cfg.controller.kind),
-    };
-    let first_source = match &first_launch {
-        Launch::Builtin(kind) => setup
-            .design(*kind)
-            .map_or(Source::TrueState, |d| d.form.measurement),
-        Launch::Named(_, _) => named.map_or(Source::TrueState, |(_, c)| c.measures),
-        // An external controller is assumed to use the true state (see README).
-        Launch::External(_) => Source::TrueState,
-    };
+    let config_json = serde_json::to_string(&setup.config)?;
+    let (plant_spin, spin) = spins(opts.lockstep);
+    let first = crew::first_controller(setup);
     // Registered before any iceoryx2 resource exists, so that whatever this process leaves
-    // behind if it dies is found by the next lookup (see `registry`).
-    let registration = crate::registry::Registration::new(opts.run.run_id.as_str())?;
+    // behind if it dies is found by the next lookup (see `housekeeping::registry`).
+    let registration = Registration::new(opts.run.run_id.as_str())?;
     let node = ports::create_node(&opts.run, "supervisor")?;
-    let names = ServiceNames::new(&opts.run.run_id);
-    let ticks = ports::publisher(&ports::open_pubsub::<Tick>(&node, &names)?)?;
-    let controls = ports::publisher(&ports::open_pubsub::<Control>(&node, &names)?)?;
-    let injector = ports::publisher(&ports::open_pubsub::<Command>(&node, &names)?)?;
-    let buffer = RECORDER_SUBSCRIBER_BUFFER;
-    let recorder = Recorder {
-        measurements: ports::subscriber(
-            &ports::open_pubsub::<Measurement>(&node, &names)?,
-            buffer,
-        )?,
-        truths: ports::subscriber(&ports::open_pubsub::<Truth>(&node, &names)?, buffer)?,
-        estimates: ports::subscriber(&ports::open_pubsub::<Estimate>(&node, &names)?, buffer)?,
-        commands: ports::subscriber(&ports::open_pubsub::<Command>(&node, &names)?, buffer)?,
-        assembler: Assembler::default(),
-        stats: crate::stats::TickStats::default(),
-        timing: crate::stats::TimingStats::default(),
-        flips: Vec::new(),
-        latest_truth: None,
-        last_command: HashMap::new(),
-        run_token: opts.run_token,
-    };
-    let waiter = Waiter::new(
-        ports::listener(&ports::open_wake_event(&node, &names, Role::Supervisor)?)?,
-        spin,
-    );
-    let wake = |role| -> Result<Notifier<Transport>, WireError> {
-        ports::notifier(&ports::open_wake_event(&node, &names, role)?)
-    };
-    let wakes = Wakes {
-        plant: wake(Role::Plant)?,
-        estimator: wake(Role::Estimator)?,
-        controller: wake(Role::Controller)?,
-    };
-    let server = match SwapServer::open(&node, &names) {
-        Ok(s) => Some(s),
-        Err(e) => {
-            eprintln!("warning: no live swap for this run: {e}");
-            None
-        }
-    };
-
-    let spawn = |name: &str, args: &[String]| {
-        children::spawn(&opts.exe, name, args, opts.run_token).map_err(|source| RigError::Spawn {
-            name: name.into(),
-            source,
-        })
-    };
-    let plant = spawn("plant", &node_args("plant", opts, &config_json, plant_spin))?;
-    let estimator = spawn(
-        "estimator",
-        &node_args("estimator", opts, &config_json, spin),
-    )?;
-    let controller = spawn_controller(&first_launch, 1, false, opts, &config_json, spin)?;
-    let mut crew = Crew::new(
-        plant,
-        estimator,
-        ActiveController {
-            id: 1,
-            launch: first_launch,
-            source: first_source,
-            process: Some(controller),
-        },
-    );
+    let io = SupervisorPorts::open(&node, opts, spin)?;
+    let mut crew = Crew::launch(opts, &config_json, (plant_spin, spin), first)?;
 
     // Tick 0 only when every node has its ports open.
     let started = Instant::now();
-    let (ready, missing) = crew.await_ready(&waiter, &node)?;
+    let (ready, missing) = crew.await_ready(&io.waiter, &node)?;
     if !missing.is_empty() {
         let _ = crew.finish();
-        drop(server);
-        drop(node);
+        drop((io, node));
         let _ = opts.run.close_domain();
         return Err(RigError::NotReady {
             missing: missing.join(", "),
@@ -289,109 +188,37 @@ pub fn fly(
         });
     }
 
-    let mut f = Flight {
-        setup,
-        opts,
-        config_json,
-        spin,
-        controls,
-        injector,
-        recorder,
-        waiter,
-        wakes,
-        crew,
-        server,
-        queue: VecDeque::new(),
-        swap: None,
-        swaps: Vec::new(),
-        restarts: 0,
-        attempts: HashMap::new(),
-        due: Vec::new(),
-        fatal: None,
-        ready_seen: ready,
-        lockstep_timeouts: 0,
-        keys: if opts.keys {
-            keys::Keys::from_stdin()
-        } else {
-            None
-        },
-        stop_key: false,
-    };
-    if opts.progress && f.keys.as_ref().is_some_and(keys::Keys::on_terminal) {
-        eprintln!("{}", keys::help(&cfg.controllers));
+    let (mut f, ticks) = Flight::new(setup, opts, (config_json, spin), io, crew, ready);
+    if opts.progress && f.keys.as_ref().is_some_and(swap::keys::Keys::on_terminal) {
+        eprintln!("{}", swap::keys::help(&setup.config.controllers));
     }
     let clock_rt = crate::realtime::ClockRun::enter(opts);
     let flown = f.fly_ticks(&node, &ticks, out);
     let clock = clock_rt.leave(opts);
     let flown = flown?;
-    let (interrupted, wall_time_s, end_tick) =
-        (flown.interrupted, flown.wall_time_s, flown.end_tick);
-    f.end_swaps(end_tick, out);
+    f.end_swaps(flown.end_tick, out);
+    f.land(&ticks, flown.end_tick, out)?;
+    let landed = f.finish(out)?;
 
-    // Stop order: the plant answers with the Truth that finishes the last record.
-    let mut stop = Tick::new(SampleHeader::new(end_tick, 0.0, opts.run_token), 1);
-    stop.flags = TICK_FLAG_STOP | if opts.lockstep { TICK_FLAG_LOCKSTEP } else { 0 };
-    send(&ticks, stop)?;
-    f.wakes.all(Topic::Tick)?;
-    let wanted_final = stop.header.tick;
-    let stop_started = Instant::now();
-    while stop_started.elapsed() < EXIT_GRACE && f.crew.plant.is_some() {
-        let rec = &mut f.recorder;
-        let done = f.waiter.wait_events(
-            Duration::from_millis(50),
-            |_: &[EventId]| -> Result<bool, WireError> {
-                rec.drain(out)?;
-                Ok(rec.last_truth_tick().is_some_and(|t| t >= wanted_final))
-            },
-        )?;
-        if done {
-            break;
-        }
-    }
-    let Flight {
-        mut recorder,
-        crew,
-        mut swaps,
-        restarts,
-        fatal,
-        lockstep_timeouts,
-        server,
-        waiter,
-        wakes,
-        controls,
-        injector,
-        ..
-    } = f;
-    let final_controller = crew.active.launch.label();
-    let node_exits = crew.finish();
-    // The nodes are gone: take in what is still queued, then whatever never completed.
-    recorder.drain(out)?;
-    let rest = recorder.assembler.flush();
-    recorder.emit(rest, out);
-    let incomplete = recorder.assembler.incomplete;
-    Flight::swap_jumps(&mut swaps, &recorder.flips);
-    let stats = std::mem::take(&mut recorder.stats);
-    let timing = std::mem::take(&mut recorder.timing);
-    drop((recorder, ticks, controls, injector, wakes, waiter, server));
-    drop(node);
+    drop((ticks, node));
     let cleaned_nodes = opts.run.cleanup_dead_nodes().unwrap_or(0);
     if let Err(e) = opts.run.close_domain() {
         eprintln!("warning: {e}");
     }
     drop(registration);
     Ok(RigOutcome {
-        stats,
-        timing,
-        interrupted,
-        fatal,
-        node_exits,
-        incomplete,
-        lockstep_timeouts,
-        wall_time_s,
+        stats: landed.stats,
+        timing: landed.timing,
+        interrupted: flown.interrupted,
+        fatal: landed.fatal,
+        node_exits: landed.node_exits,
+        incomplete: landed.incomplete,
+        lockstep_timeouts: landed.lockstep_timeouts,
+        wall_time_s: flown.wall_time_s,
         cleaned_nodes,
-        swaps,
-        restarts,
-        final_controller,
+        swaps: landed.swaps,
+        restarts: landed.restarts,
+        final_controller: landed.final_controller,
         clock,
     })
 }

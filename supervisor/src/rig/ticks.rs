@@ -1,15 +1,16 @@
-//! The tick loop of a flight: per tick, wait for the deadline (real time) or for the previous
-//! tick to complete (lockstep), notice deaths, inject faults, restart nodes, drive a swap, draw
-//! the noise and send the tick; then wait out the last tick's deadline.
+//! The tick loop of a flight and its stop order: per tick, wait for the deadline (real time) or
+//! for the previous tick to complete (lockstep), notice deaths, inject faults, restart nodes,
+//! drive a swap, draw the noise and send the tick; then wait out the last tick's deadline, send
+//! the stop order and take in the Truth that finishes the last record.
 
-use super::flight::{Flight, Out};
-use super::{RigError, clock, faults};
+use super::flight::{Flight, Out, WaitLimits};
+use super::{EXIT_GRACE, RigError, clock, faults};
 use crate::guidance::VehiclePose;
 use iceoryx2::node::Node;
 use iceoryx2::port::publisher::Publisher;
 use std::time::{Duration, Instant};
 use wire::ports::{self, Transport, notify, send};
-use wire::{SampleHeader, TICK_FLAG_LOCKSTEP, Tick, Topic};
+use wire::{SampleHeader, TICK_FLAG_LOCKSTEP, TICK_FLAG_STOP, Tick, Topic};
 
 /// How the tick loop ended.
 pub(crate) struct Flown {
@@ -36,7 +37,7 @@ impl Flight<'_> {
         let clock = clock::Clock::start(cfg.ts_s, Duration::from_millis(20));
         let flags = if opts.lockstep { TICK_FLAG_LOCKSTEP } else { 0 };
         let mut interrupted = false;
-        let mut progress = crate::progress::Progress::new(opts.progress, n_ticks);
+        let mut progress = crate::summary::progress::Progress::new(opts.progress, n_ticks);
         let t_start = Instant::now();
         let mut last_sent: Option<u64> = None;
         for k in 0..n_ticks {
@@ -46,45 +47,20 @@ impl Flight<'_> {
             }
             let t = k as f64 * cfg.ts_s;
             let tn = noise.draw();
-            let jitter_us = if opts.lockstep {
-                0.0
-            } else {
-                let late = clock.wait_for(k);
-                self.recorder.drain(out)?;
-                if let Some(prev) = k.checked_sub(1) {
-                    self.judge_shadow(prev);
-                }
-                late
-            };
-            // A node that died is noticed here, within one tick (waitpid without blocking).
-            self.handle_deaths(k, out);
-            if self.fatal.is_none() {
-                self.kill_faults(k, out);
-            }
-            if self.fatal.is_some() {
+            let jitter_us = self.await_deadline(&clock, k, out)?;
+            if !self.between_ticks(k, out)? {
                 break;
             }
-            self.start_restarts(k, out)?;
-            self.swap_step(k, out)?;
-            self.crew.reap_retired();
             // Guidance after the wait: in real time Truth k−1 has been taken in by now, in
             // lockstep the previous tick's wait took it in.
             let target = cfg.reference.target_at(t);
             let pose = self
-                .recorder
+                .intake
                 .latest_truth
                 .as_ref()
                 .map(VehiclePose::from_truth);
             let reference = guidance.body_reference(k, &target, pose.as_ref());
-            let mut tick = Tick::new(SampleHeader::new(k, t, opts.run_token), self.crew.active.id);
-            tick.shadow_controller_id = self.shadow_id();
-            tick.reference_body_ftps = reference;
-            tick.measurement_noise_ftps = tn.v_ftps;
-            let n_w = tn.w.len().min(wire::MAX_STATES);
-            tick.process_noise[..n_w].copy_from_slice(&tn.w[..n_w]);
-            tick.process_noise_len = n_w as u32;
-            tick.flags = flags | faults::tick_flags(&cfg.faults, k, cfg.ts_s);
-            tick.header.stamp();
+            let tick = self.tick(k, reference, &tn, flags);
             send(ticks, tick)?;
             // Only the plant acts on a tick; the estimator and the controllers are woken by the
             // plant's notification after it (the tick is in their queues by then). Two syscalls
@@ -92,7 +68,7 @@ impl Flight<'_> {
             notify(&self.wakes.plant, Topic::Tick)?;
             self.inject_nan(k)?;
             last_sent = Some(k);
-            self.recorder
+            self.intake
                 .assembler
                 .on_tick(&tick, target.position_world_ft, jitter_us);
             if opts.lockstep {
@@ -101,9 +77,9 @@ impl Flight<'_> {
             } else {
                 // Take in what arrived; the clock sleeps (precisely) until the next deadline. An
                 // event wait is not used here: its timeout has the kernel's tick granularity.
-                self.recorder.drain(out)?;
+                self.intake.drain(out)?;
             }
-            progress.update(k, self.recorder.stats.last(), self.recorder.stats.held());
+            progress.update(k, self.intake.stats.last(), self.intake.stats.held());
         }
         let wall_time_s = t_start.elapsed().as_secs_f64();
         progress.finish();
@@ -112,12 +88,93 @@ impl Flight<'_> {
             // The last tick's command has until the next deadline, like every other tick's: a stop
             // order sent earlier would make the plant hold it (a false deadline miss).
             clock.wait_for(end_tick);
-            self.recorder.drain(out)?;
+            self.intake.drain(out)?;
         }
         Ok(Flown {
             interrupted,
             wall_time_s,
             end_tick,
         })
+    }
+
+    /// Real time: sleeps until tick `k`'s deadline, takes in what arrived and judges the
+    /// shadow's command of the previous tick; returns how late the wake-up was, µs. Lockstep:
+    /// nothing to wait for (the previous tick's wait took everything in), 0.
+    fn await_deadline(
+        &mut self,
+        clock: &clock::Clock,
+        k: u64,
+        out: Out<'_>,
+    ) -> Result<f64, RigError> {
+        if self.opts.lockstep {
+            return Ok(0.0);
+        }
+        let late = clock.wait_for(k);
+        self.intake.drain(out)?;
+        if let Some(prev) = k.checked_sub(1) {
+            self.judge_shadow(prev);
+        }
+        Ok(late)
+    }
+
+    /// What happens between two ticks: deaths noticed (within one tick: waitpid without
+    /// blocking), faults, restarts, the swap's next step, retired controllers reaped. False
+    /// when a death ended the run.
+    fn between_ticks(&mut self, k: u64, out: Out<'_>) -> Result<bool, RigError> {
+        self.handle_deaths(k, out);
+        if self.fatal.is_none() {
+            self.kill_faults(k, out);
+        }
+        if self.fatal.is_some() {
+            return Ok(false);
+        }
+        self.start_restarts(k, out)?;
+        self.swap_step(k, out)?;
+        self.crew.reap_retired();
+        Ok(true)
+    }
+
+    /// Tick `k` with its body-frame reference, this tick's noise draws and fault flags,
+    /// stamped now.
+    fn tick(&self, k: u64, reference: [f64; 3], tn: &crate::noise::TickNoise, flags: u32) -> Tick {
+        let cfg = &self.setup.config;
+        let header = SampleHeader::new(k, k as f64 * cfg.ts_s, self.opts.run_token);
+        let mut tick = Tick::new(header, self.crew.active.id);
+        tick.shadow_controller_id = self.shadow_id();
+        tick.reference_body_ftps = reference;
+        tick.measurement_noise_ftps = tn.v_ftps;
+        let n_w = tn.w.len().min(wire::MAX_STATES);
+        tick.process_noise[..n_w].copy_from_slice(&tn.w[..n_w]);
+        tick.process_noise_len = n_w as u32;
+        tick.flags = flags | faults::tick_flags(&cfg.faults, k, cfg.ts_s);
+        tick.header.stamp();
+        tick
+    }
+
+    /// Sends the stop order for `end_tick` and waits (up to [`EXIT_GRACE`]) for the plant's
+    /// answer, the Truth that finishes the last record.
+    pub(crate) fn land(
+        &mut self,
+        ticks: &Publisher<Transport, Tick, ()>,
+        end_tick: u64,
+        out: Out<'_>,
+    ) -> Result<(), RigError> {
+        let lockstep = self.opts.lockstep;
+        let mut stop = Tick::new(SampleHeader::new(end_tick, 0.0, self.opts.run_token), 1);
+        stop.flags = TICK_FLAG_STOP | if lockstep { TICK_FLAG_LOCKSTEP } else { 0 };
+        send(ticks, stop)?;
+        self.wakes.all(Topic::Tick)?;
+        if self.crew.plant.is_none() {
+            return Ok(());
+        }
+        let limits = WaitLimits {
+            timeout: EXIT_GRACE,
+            end_on_signal: false,
+        };
+        let last_truth_in = |intake: &super::intake::Intake, _: &_, _: &_| {
+            intake.last_truth_tick().is_some_and(|t| t >= end_tick)
+        };
+        self.wait_for(limits, out, last_truth_in, |f| f.crew.plant.is_none())?;
+        Ok(())
     }
 }

@@ -4,11 +4,11 @@
 
 pub mod designs;
 pub mod inspect;
+mod path3d;
 pub mod paths;
 mod replay;
 mod sink;
 mod style;
-mod trace;
 mod writer;
 
 pub use replay::replay;
@@ -85,7 +85,7 @@ pub enum VizError {
     Thread(String),
     /// The `--record` file to replay.
     #[error(transparent)]
-    Recording(#[from] crate::recording::RecordingError),
+    Recording(#[from] crate::record::file::RecordingError),
     /// An `.rrd` file that cannot be read back.
     #[error("{path}: cannot decode the rrd: {reason}")]
     Decode {

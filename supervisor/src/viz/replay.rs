@@ -2,7 +2,7 @@
 //! timelines and properties as the live run.
 
 use super::{RecordingInfo, Sink, Viz, VizError, VizReport};
-use crate::recording;
+use crate::record::file as record_file;
 use std::path::Path;
 
 /// Re-streams the recording at `file` to the sink that `sink` chooses for the run's scenario,
@@ -14,8 +14,8 @@ use std::path::Path;
 pub fn replay(
     file: &Path,
     sink: impl FnOnce(&str) -> Sink,
-) -> Result<(VizReport, Option<recording::Cut>), VizError> {
-    let (header, mut reader) = recording::Reader::open(file)?;
+) -> Result<(VizReport, Option<record_file::Cut>), VizError> {
+    let (header, mut reader) = record_file::Reader::open(file)?;
     let config = header.config().map_err(|e| VizError::Decode {
         path: file.to_owned(),
         reason: format!("the recording's configuration: {e}"),

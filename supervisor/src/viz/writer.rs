@@ -2,8 +2,8 @@
 //! chunk per batch (`send_columns`); the 3-D paths as growing line strips, refreshed once per
 //! simulated second and at the end.
 
+use super::path3d::Trace;
 use super::sink::Opened;
-use super::trace::Trace;
 use super::{Msg, VizError, VizReport, paths};
 use crate::record::TickRecord;
 use plant::model::ix;
@@ -63,73 +63,119 @@ impl Writer {
             TimeColumn::new_duration_secs(paths::SIM_TIME, b.iter().map(|r| r.sim_time_s)),
             TimeColumn::new_sequence(paths::TICK, b.iter().map(|r| r.tick as i64)),
         ];
+        self.send_velocities(&b, &index)?;
+        self.send_tracking(&b, &index)?;
+        self.send_inputs(&b, &index)?;
+        self.send_timing(&b, &index)?;
+        self.send_positions(&b, &index)?;
+        self.batch = b;
+        self.batch.clear();
+        Ok(())
+    }
+
+    /// The velocity plots: reference, true, measured and estimated, and the estimator's error.
+    fn send_velocities(
+        &mut self,
+        b: &[TickRecord],
+        index: &[TimeColumn; 2],
+    ) -> Result<(), RecordingStreamError> {
         let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
         for (a, axis) in paths::AXES.iter().enumerate() {
             let state = [ix::U, ix::V, ix::W][a];
             self.column(
                 &paths::velocity(axis, "reference"),
-                &index,
+                index,
                 col(&|r| r.reference_ftps[a]),
             )?;
             self.column(
                 &paths::velocity(axis, "true"),
-                &index,
+                index,
                 col(&|r| r.true_state[state]),
             )?;
             self.column(
                 &paths::velocity(axis, "measured"),
-                &index,
+                index,
                 col(&|r| r.measured_ftps[a]),
             )?;
             self.column(
                 &paths::velocity(axis, "estimate"),
-                &index,
+                index,
                 col(&|r| r.estimate[state]),
             )?;
             self.column(
                 &paths::estimator_error(axis),
-                &index,
+                index,
                 col(&|r| r.estimate[state] - r.true_state[state]),
             )?;
         }
+        Ok(())
+    }
+
+    /// The world-frame position error and the heading.
+    fn send_tracking(
+        &mut self,
+        b: &[TickRecord],
+        index: &[TimeColumn; 2],
+    ) -> Result<(), RecordingStreamError> {
+        let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
         for (a, axis) in paths::POSITION_AXES.iter().enumerate() {
             self.column(
                 &paths::position_error(axis),
-                &index,
+                index,
                 col(&|r| r.position_world_ft[a] - r.target_world_ft[a]),
             )?;
         }
         self.column(
             paths::HEADING,
-            &index,
+            index,
             col(&|r| r.attitude_rad[2].to_degrees()),
         )?;
+        Ok(())
+    }
+
+    /// The applied inputs with their ±30° limits.
+    fn send_inputs(
+        &mut self,
+        b: &[TickRecord],
+        index: &[TimeColumn; 2],
+    ) -> Result<(), RecordingStreamError> {
+        let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
         let limit = paths::INPUT_LIMIT_DEG;
         for (i, input) in paths::INPUTS.iter().enumerate() {
             self.column(
                 &paths::control(input),
-                &index,
+                index,
                 col(&|r| r.applied_rad[i].to_degrees()),
             )?;
             self.column(
                 &paths::control_limit(input, true),
-                &index,
+                index,
                 vec![limit; b.len()],
             )?;
             self.column(
                 &paths::control_limit(input, false),
-                &index,
+                index,
                 vec![-limit; b.len()],
             )?;
         }
+        Ok(())
+    }
+
+    /// Loop latency, tick jitter and the running count of deadline misses.
+    fn send_timing(
+        &mut self,
+        b: &[TickRecord],
+        index: &[TimeColumn; 2],
+    ) -> Result<(), RecordingStreamError> {
+        let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
         self.column(
             &paths::timing("loop_latency_us"),
-            &index,
+            index,
             col(&|r| r.loop_latency_us),
         )?;
         self.column(
             &paths::timing("tick_jitter_us"),
-            &index,
+            index,
             col(&|r| r.tick_jitter_us),
         )?;
         let mut misses = self.misses;
@@ -141,7 +187,16 @@ impl Writer {
             })
             .collect();
         self.misses = misses;
-        self.column(&paths::timing("deadline_misses"), &index, cumulative)?;
+        self.column(&paths::timing("deadline_misses"), index, cumulative)?;
+        Ok(())
+    }
+
+    /// The vehicle and the target in 3-D, and every `PATH_EVERY_TICKS` ticks the paths.
+    fn send_positions(
+        &mut self,
+        b: &[TickRecord],
+        index: &[TimeColumn; 2],
+    ) -> Result<(), RecordingStreamError> {
         let positions = b.iter().map(|r| f32x3(r.position_world_ft));
         self.rec.send_columns(
             paths::VEHICLE,
@@ -154,7 +209,7 @@ impl Writer {
             index.clone(),
             Points3D::new(targets).columns_of_unit_batches()?,
         )?;
-        for r in &b {
+        for r in b {
             self.reference.push(r.tick, f32x3(r.target_world_ft));
             self.vehicle.push(r.tick, f32x3(r.position_world_ft));
             self.ticks += 1;
@@ -163,8 +218,6 @@ impl Writer {
                 self.send_paths(r.tick, r.sim_time_s)?;
             }
         }
-        self.batch = b;
-        self.batch.clear();
         Ok(())
     }
 

@@ -2,7 +2,8 @@
 //! run configuration, take the real-time scheduling it was asked for, run its loop, and print
 //! its counters (with what scheduling it got) as one JSON line.
 
-use crate::setup::{RunConfig, Setup, SetupError};
+use crate::config::setup::{RunConfig, Setup, SetupError};
+use crate::summary::nodes::NodeReport;
 use controller::Kind;
 use std::time::Duration;
 use wire::ExitReason;
@@ -56,7 +57,7 @@ pub enum NodeError {
 /// [`NodeError`].
 pub fn run_node(
     role: NodeRole,
-    run: &wire::RunConfig,
+    run: &wire::RunDomain,
     token: u64,
     config_json: &str,
     spin: Duration,
@@ -66,18 +67,14 @@ pub fn run_node(
     let setup = Setup::new(&config)?;
     // Raised after the designs (which allocate and take milliseconds), before the loop.
     let granted = crate::realtime::enter(&role.name(), realtime);
-    let (reason, mut counters) = match role {
+    let (reason, report) = match role {
         NodeRole::Plant => {
             let (r, c) = plant::run::run(
                 plant::node::PlantNode::new(setup.plant_sim(), token),
                 run,
                 spin,
             )?;
-            let counters = serde_json::json!({
-                "node": "plant", "rejected": c.rejected, "foreign": c.foreign,
-                "wrong_tick": c.wrong_tick, "held": c.held, "stale": c.stale, "gaps": c.gaps,
-            });
-            (r, counters)
+            (r, NodeReport::new("plant", c, granted))
         }
         NodeRole::Estimator => {
             let (r, c) = estimator::run::run(
@@ -85,23 +82,17 @@ pub fn run_node(
                 run,
                 spin,
             )?;
-            let counters = serde_json::json!({
-                "node": "estimator", "rejected": c.rejected, "ignored_commands": c.ignored_commands,
-                "stale": c.stale, "gaps": c.gaps, "missing_command": c.missing_command,
-            });
-            (r, counters)
+            (r, NodeReport::new("estimator", c, granted))
         }
         NodeRole::Controller { kind, id, bumpless } => {
             let logic = controller::node::ControllerNode::new(setup.controller(kind)?, id, token)
                 .with_bumpless(bumpless);
-            let (r, c) = controller::run::run(logic, &format!("controller-{id}"), run, spin)?;
-            let counters = serde_json::json!({
-                "node": format!("controller-{id}"), "kind": kind.name(), "rejected": c.rejected,
-                "gaps": c.gaps, "commands": c.commands,
-            });
-            (r, counters)
+            let name = format!("controller-{id}");
+            let (r, c) = controller::run::run(logic, &name, run, spin)?;
+            let mut report = NodeReport::new(&name, c, granted);
+            report.counters.insert("kind".into(), kind.name().into());
+            (r, report)
         }
     };
-    counters["realtime"] = serde_json::to_value(&granted)?;
-    Ok((reason, counters.to_string()))
+    Ok((reason, serde_json::to_string(&report)?))
 }

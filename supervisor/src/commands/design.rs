@@ -1,7 +1,7 @@
 //! What `helirig design` prints: the gains, closed-loop eigenvalues with damping, norms and
 //! design time, as text and as the `design --json` contract (README, "CLI").
 
-use crate::setup::Setup;
+use crate::config::setup::Setup;
 use controller::Design;
 use lti::{Domain, eig};
 use nalgebra::{Complex, DMatrix};

@@ -8,8 +8,12 @@
 //! process exit, no consistent output within [`SWAP_TIMEOUT_TICKS`] — leaves the old controller
 //! active and is reported with the reason.
 
-use super::children::NodeProcess;
+pub mod keys;
+pub mod remote;
+mod shadow;
+
 use super::crew::Launch;
+use super::process::NodeProcess;
 use controller::runtime::Measurement as Source;
 use std::thread::JoinHandle;
 use wire::Command;

@@ -81,7 +81,7 @@ impl SwapServer {
 /// # Errors
 /// [`WireError`] if the service cannot be reached or does not answer in time.
 pub fn request_swap(
-    run: &wire::RunConfig,
+    run: &wire::RunDomain,
     request: SwapRequest,
     timeout: Duration,
 ) -> Result<SwapResponse, WireError> {

@@ -12,7 +12,7 @@ pub struct SwapEntry {
     /// Simulated time at which the swap starts (the new controller is launched), s.
     pub at_s: f64,
     /// The controller to swap to: a built-in kind or a `[controllers.NAME]` name (checked
-    /// against the scenario by [`crate::named::resolve`]).
+    /// against the scenario by [`crate::config::controllers::resolve`]).
     pub to: String,
 }
 
@@ -23,13 +23,14 @@ impl SwapEntry {
     /// A message naming what is wrong.
     pub fn parse(
         spec: &str,
-        declared: &std::collections::BTreeMap<String, crate::named::NamedController>,
+        declared: &std::collections::BTreeMap<String, crate::config::controllers::NamedController>,
     ) -> Result<Self, String> {
         let (at, to) = spec
             .split_once(':')
             .ok_or_else(|| format!("swap {spec:?}: expected S:KIND, e.g. 30:hinf"))?;
         let at_s = seconds(at).map_err(|e| format!("swap {spec:?}: {e}"))?;
-        crate::named::resolve(declared, to).map_err(|e| format!("swap {spec:?}: {e}"))?;
+        crate::config::controllers::resolve(declared, to)
+            .map_err(|e| format!("swap {spec:?}: {e}"))?;
         Ok(Self {
             at_s,
             to: to.to_owned(),

@@ -2,12 +2,12 @@
 //! terminal's keys are queued and run one at a time — design on a thread, start the process,
 //! shadow until consistent, flip the active id — or refused with the reason.
 
-use super::RigError;
-use super::crew::{self, Launch};
-use super::flight::{Flight, Out};
 use super::keys::{KeyAction, Keys};
-use super::swap::{Origin, Phase, Swap, SwapOrder};
-use crate::named::{self, Target};
+use super::{Origin, Phase, Swap, SwapOrder};
+use crate::config::controllers::{self as named, Target};
+use crate::rig::RigError;
+use crate::rig::crew::{self, Launch};
+use crate::rig::flight::{Flight, Out};
 use crate::summary::SwapSummary;
 use controller::runtime::Measurement as Source;
 use iceoryx2::prelude::EventId;
@@ -51,7 +51,7 @@ impl Flight<'_> {
                             command: None,
                             origin: Origin::Key,
                         }),
-                        None => crate::progress::note(&format!(
+                        None => crate::summary::progress::note(&format!(
                             "key {}: no [controllers.NAME] entry for it",
                             i + 6
                         )),
@@ -62,7 +62,9 @@ impl Flight<'_> {
                     self.stop_key = true;
                 }
                 KeyAction::Help => {
-                    crate::progress::note(&super::keys::help(&self.setup.config.controllers));
+                    crate::summary::progress::note(&super::keys::help(
+                        &self.setup.config.controllers,
+                    ));
                 }
             }
         }
@@ -200,8 +202,8 @@ impl Flight<'_> {
         } else if sw.timed_out(k) {
             let reason = format!(
                 "no {} consistent commands within {} ticks",
-                super::swap::CONSISTENT_TICKS,
-                super::swap::SWAP_TIMEOUT_TICKS
+                super::CONSISTENT_TICKS,
+                super::SWAP_TIMEOUT_TICKS
             );
             self.fail_swap(k, &reason, out);
         }
@@ -222,7 +224,7 @@ impl Flight<'_> {
     }
 
     /// Lockstep: the ticks pause until the new controller has opened its ports (its readiness
-    /// event), it exits, or [`super::READY_TIMEOUT`] passes; it answers from the next tick on.
+    /// event), it exits, or [`crate::rig::READY_TIMEOUT`] passes; it answers from the next tick on.
     fn wait_shadow_up(&mut self, out: Out<'_>) -> Result<(), RigError> {
         self.wait_ready_event(Role::Controller, out, |f| {
             f.swap
@@ -235,7 +237,7 @@ impl Flight<'_> {
     /// Judges the shadow controller's command for tick `k`.
     pub(crate) fn judge_shadow(&mut self, k: u64) {
         if let Some(sw) = self.swap.as_mut() {
-            let c = self.recorder.last_command.get(&sw.id);
+            let c = self.intake.last_command.get(&sw.id);
             sw.judge(k, c);
         }
     }
@@ -313,7 +315,7 @@ impl Flight<'_> {
         };
         if let Some(mut p) = sw.process.take() {
             p.kill();
-            self.crew.exits.push(p.reap(super::EXIT_GRACE));
+            self.crew.exits.push(p.reap(crate::rig::EXIT_GRACE));
             self.cleanup();
         }
         let to = sw.to.clone();
@@ -337,7 +339,7 @@ impl Flight<'_> {
         }
     }
 
-    /// Fills in the applied-input jump of every swap that happened, from the recorder's
+    /// Fills in the applied-input jump of every swap that happened, from the intake's
     /// `(flip tick, jump)` list.
     pub(crate) fn swap_jumps(swaps: &mut [SwapSummary], flips: &[(u64, f64)]) {
         for s in swaps.iter_mut().filter(|s| s.ok) {

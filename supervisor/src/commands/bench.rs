@@ -4,10 +4,10 @@
 //! without real-time scheduling, optionally beside N busy processes (`--load N`).
 //! Numbers are reported, never judged: a benchmark is not a test.
 
+use crate::commands::run::{self as launch, LaunchError, RunRequest};
+use crate::config::setup::Setup;
 use crate::inproc;
-use crate::launch::{self, LaunchError, RunRequest};
 use crate::realtime::{KernelInfo, RealtimeSummary, load::Load};
-use crate::setup::Setup;
 use crate::summary::{HopLatency, Percentiles};
 use controller::Kind;
 use serde::Serialize;

@@ -1,9 +1,9 @@
 //! Scenario files: what to fly, with which controller, noise, swaps and faults. TOML read with
 //! serde (`deny_unknown_fields`); every error names the file, line and field.
 
+use crate::config::controllers::NamedController;
+use crate::config::schedule::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::guidance::GuidanceSettings;
-use crate::named::NamedController;
-use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::realtime::RealtimeSettings;
 use crate::trajectory::Reference;
 use controller::{DesignWeights, Kind};
@@ -13,8 +13,8 @@ use toml::Spanned;
 
 /// The shipped scenarios, built into the binary so a name works from anywhere.
 pub const SHIPPED: [(&str, &str); 2] = [
-    ("helix", include_str!("../../scenarios/helix.toml")),
-    ("steps", include_str!("../../scenarios/steps.toml")),
+    ("helix", include_str!("../../../scenarios/helix.toml")),
+    ("steps", include_str!("../../../scenarios/steps.toml")),
 ];
 
 /// The scenario flown when none is named.
@@ -242,123 +242,13 @@ impl Scenario {
     /// [`ScenarioError::Parse`] and [`ScenarioError::Invalid`].
     pub fn parse(text: &str, path: &str) -> Result<Self, ScenarioError> {
         let mut s: Self = toml::from_str(text).map_err(|e| ScenarioError::toml(text, path, &e))?;
-        let invalid = |field: &str, span: std::ops::Range<usize>, message: String| {
-            ScenarioError::invalid(text, path, field, span.start, message)
-        };
         let base_dir = std::path::Path::new(path)
             .parent()
             .unwrap_or(std::path::Path::new("."));
-        let reference_span = s.reference.span();
-        if let Err(m) = s.reference.get_mut().load_csv(base_dir) {
-            return Err(invalid("reference.csv", reference_span, m));
-        }
-        if let Some(g) = &s.guidance
-            && let Some((field, message)) = g.get_ref().problem()
-        {
-            return Err(invalid(&format!("guidance.{field}"), g.span(), message));
-        }
-        let duration = *s.duration_s.get_ref();
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(invalid(
-                "duration_s",
-                s.duration_s.span(),
-                format!("{duration} must be a positive number of seconds"),
-            ));
-        }
-        let ts = *s.ts_s.get_ref();
-        if !(ts.is_finite() && ts > 0.0 && ts <= 1.0) {
-            return Err(invalid(
-                "ts_s",
-                s.ts_s.span(),
-                format!("{ts} must be in (0, 1] s"),
-            ));
-        }
-        if duration / ts > crate::setup::MAX_TICKS as f64 {
-            return Err(invalid(
-                "duration_s",
-                s.duration_s.span(),
-                format!(
-                    "{duration} s is more than {} ticks of {ts} s",
-                    crate::setup::MAX_TICKS
-                ),
-            ));
-        }
-        if let Some((field, message)) = s.reference.get_ref().problem() {
-            return Err(invalid(
-                &format!("reference.{field}"),
-                s.reference.span(),
-                message,
-            ));
-        }
-        let n = &s.noise;
-        let sigmas_ok = n
-            .measurement_sigma_ftps
-            .iter()
-            .chain(std::iter::once(&n.process_sigma))
-            .all(|v| v.is_finite() && *v >= 0.0);
-        if !sigmas_ok {
-            return Err(invalid(
-                "noise",
-                table_span(text, "noise"),
-                "noise standard deviations must be finite and non-negative".to_owned(),
-            ));
-        }
-        for f in &s.fault {
-            if let Some(m) = f.get_ref().problem() {
-                return Err(invalid("fault", f.span(), m));
-            }
-        }
-        for (name, c) in &s.controllers {
-            let problem = crate::named::name_problem(name).or_else(|| {
-                c.get_ref()
-                    .command
-                    .is_empty()
-                    .then(|| "command must name a program: [\"path\", \"args\"...]".to_owned())
-            });
-            if let Some(m) = problem {
-                return Err(invalid(&format!("controllers.{name}"), c.span(), m));
-            }
-        }
-        let declared = s.declared_controllers();
-        if let Some(name) = &s.controller.named
-            && !declared.contains_key(name)
-        {
-            let m = format!("{name:?} is not a [controllers.NAME] entry of this scenario");
-            return Err(invalid(
-                "controller.named",
-                table_span(text, "controller"),
-                m,
-            ));
-        }
-        for w in &s.swap {
-            let at = w.get_ref().at_s;
-            if !(at.is_finite() && at >= 0.0) {
-                return Err(invalid(
-                    "swap.at_s",
-                    w.span(),
-                    format!("{at} must be a non-negative number of seconds"),
-                ));
-            }
-            if let Err(m) = crate::named::resolve(&declared, &w.get_ref().to) {
-                return Err(invalid("swap.to", w.span(), m));
-            }
-        }
-        if let Some((field, message)) = s.realtime.get_ref().problem() {
-            return Err(invalid(
-                &format!("realtime.{field}"),
-                s.realtime.span(),
-                message,
-            ));
-        }
-        if let Some(c) = &s.controller.command
-            && c.is_empty()
-        {
-            return Err(invalid(
-                "controller.command",
-                table_span(text, "controller"),
-                "must name a program: [\"path\", \"args\"...]".to_owned(),
-            ));
-        }
+        let checked = s.check(text, base_dir);
+        checked.map_err(|(field, span, message)| {
+            ScenarioError::invalid(text, path, &field, span.start, message)
+        })?;
         Ok(s)
     }
 
@@ -396,28 +286,4 @@ impl Scenario {
     pub fn ticks(&self) -> u64 {
         (self.duration_s() / self.ts_s()).round() as u64
     }
-}
-
-/// Where table `name` starts in a scenario's text: its `[name]` header, or the first
-/// `name = …` / `name.key = …` line (an inline or dotted table); the file's start if neither is
-/// there. The tables that are plain structs (`[noise]`, `[controller]`) carry no span of their
-/// own, and an error must name the line the user has to change.
-fn table_span(text: &str, name: &str) -> std::ops::Range<usize> {
-    let mut offset = 0;
-    for line in text.split_inclusive('\n') {
-        let t = line.trim_start();
-        let header = t
-            .strip_prefix('[')
-            .and_then(|r| r.split(']').next())
-            .is_some_and(|h| h.trim() == name);
-        let key = t
-            .strip_prefix(name)
-            .is_some_and(|r| r.trim_start().starts_with('=') || r.starts_with('.'));
-        if header || key {
-            let start = offset + (line.len() - t.len());
-            return start..start + t.trim_end().len();
-        }
-        offset += line.len();
-    }
-    0..0
 }

@@ -3,12 +3,12 @@
 //! supervisor, every node process and the in-process loop build from the same `RunConfig`, so
 //! they compute identical matrices.
 
-use crate::guidance::{Guidance, GuidanceSettings};
-use crate::noise::NoiseSource;
-use crate::plan::{FaultEntry, RestartPolicy, SwapEntry};
-use crate::scenario::{
+use crate::config::scenario::{
     ControllerSettings, EstimatorMode, EstimatorSettings, NoiseEntry, NoiseSettings, Scenario,
 };
+use crate::config::schedule::{FaultEntry, RestartPolicy, SwapEntry};
+use crate::guidance::{Guidance, GuidanceSettings};
+use crate::noise::NoiseSource;
 use crate::trajectory::Reference;
 use controller::{Design, DesignWeights, DiscreteController, Kind};
 use estimator::{FilterMode, KalmanDesign, KalmanFilter, NoiseModel};
@@ -56,7 +56,8 @@ pub struct RunConfig {
     pub restart: RestartPolicy,
     /// Named controller programs (`[controllers.NAME]`).
     #[serde(default)]
-    pub controllers: std::collections::BTreeMap<String, crate::named::NamedController>,
+    pub controllers:
+        std::collections::BTreeMap<String, crate::config::controllers::NamedController>,
     /// Real-time scheduling (scenario `[realtime]`, then `--rt-priority` / `--no-rt`).
     #[serde(default)]
     pub realtime: crate::realtime::RealtimeSettings,

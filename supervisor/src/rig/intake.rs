@@ -3,16 +3,16 @@
 //! shadow controller's commands with it).
 
 use super::RigOutput;
-use super::assemble::Assembler;
+use super::assembler::Assembler;
 use crate::record::TickRecord;
-use crate::stats::{TickStats, TimingStats};
+use crate::summary::tally::{TickStats, TimingStats};
 use iceoryx2::port::subscriber::Subscriber;
 use std::collections::HashMap;
 use wire::ports::{Transport, receive_next};
 use wire::{Command, Estimate, Measurement, Truth, WireError};
 
 /// The recording subscribers and what they collected.
-pub(crate) struct Recorder {
+pub(crate) struct Intake {
     pub(crate) measurements: Subscriber<Transport, Measurement, ()>,
     pub(crate) truths: Subscriber<Transport, Truth, ()>,
     pub(crate) estimates: Subscriber<Transport, Estimate, ()>,
@@ -33,7 +33,7 @@ pub(crate) struct Recorder {
     pub(crate) run_token: u64,
 }
 
-impl Recorder {
+impl Intake {
     fn drain_others(&mut self) -> Result<(), WireError> {
         while let Some(m) = receive_next(&self.measurements)? {
             self.assembler.on_measurement(&m);

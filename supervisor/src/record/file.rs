@@ -5,8 +5,8 @@ mod background;
 
 pub use background::BackgroundWriter;
 
+use crate::config::setup::RunConfig;
 use crate::record::TickRecord;
-use crate::setup::RunConfig;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};

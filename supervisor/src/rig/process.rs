@@ -25,8 +25,8 @@ pub struct NodeExit {
     pub status: Option<ExitStatus>,
     /// Whether the supervisor had to kill it.
     pub killed: bool,
-    /// The counters line the node printed on stdout at exit, parsed.
-    pub counters: Option<serde_json::Value>,
+    /// The report the node printed on stdout at exit (its last line that parses as one).
+    pub report: Option<crate::summary::nodes::NodeReport>,
 }
 
 /// Starts `exe` with `args` as node `name`, with the run token in its environment
@@ -130,12 +130,12 @@ impl NodeProcess {
         if let Some(mut stdout) = self.child.stdout.take() {
             let _ = stdout.read_to_string(&mut out);
         }
-        let counters = out.lines().rev().find_map(|l| serde_json::from_str(l).ok());
+        let report = out.lines().rev().find_map(|l| serde_json::from_str(l).ok());
         NodeExit {
             name: self.name,
             status,
             killed,
-            counters,
+            report,
         }
     }
 }

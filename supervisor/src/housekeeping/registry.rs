@@ -124,7 +124,7 @@ pub fn ensure_dir() -> Result<PathBuf, RegistryError> {
 #[derive(Debug)]
 pub struct Registration {
     path: PathBuf,
-    run: Option<wire::RunConfig>,
+    run: Option<wire::RunDomain>,
 }
 
 impl Registration {
@@ -144,7 +144,7 @@ impl Registration {
             .open(&path)
             .map_err(io(&path))?;
         writeln!(file, "{}", std::process::id()).map_err(io(&path))?;
-        let run = wire::RunId::new(run_id).ok().map(wire::RunConfig::new);
+        let run = wire::RunId::new(run_id).ok().map(wire::RunDomain::new);
         Ok(Self { path, run })
     }
 }
@@ -201,7 +201,7 @@ pub fn lookup() -> Lookup {
             let _ = std::fs::remove_file(&path);
             continue;
         };
-        let run = wire::RunConfig::new(run_id);
+        let run = wire::RunDomain::new(run_id);
         settle(&run);
         match run.close_domain_state() {
             Ok(wire::DomainState::Removed) => {
@@ -232,7 +232,9 @@ pub fn lookup() -> Lookup {
         .cloned()
         .chain(found.pending.iter().map(|(id, _)| id.clone()))
         .collect();
-    found.cleaned.extend(crate::sweep::sweep(&known));
+    found
+        .cleaned
+        .extend(crate::housekeeping::sweep::sweep(&known));
     found.running.sort();
     found.cleaned.sort();
     found.pending.sort();
@@ -246,7 +248,7 @@ const EXIT_SETTLE: std::time::Duration = std::time::Duration::from_millis(150);
 /// Waits [`EXIT_SETTLE`] when the run still has nodes that are not alive: a node on its way out
 /// has released its monitor (it lists as dead) but may still be deleting its own files, and a
 /// cleanup running at the same moment would leave some of them behind.
-fn settle(run: &wire::RunConfig) {
+fn settle(run: &wire::RunDomain) {
     if run
         .node_census()
         .is_ok_and(|c| c.alive == 0 && c.dead + c.other > 0)

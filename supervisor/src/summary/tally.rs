@@ -224,7 +224,7 @@ impl TimingStats {
     }
 
     /// Takes in one tick's latency split at its hops.
-    pub fn push_hops(&mut self, h: &crate::rig::assemble::Hops) {
+    pub fn push_hops(&mut self, h: &crate::rig::assembler::Hops) {
         self.tick_to_plant_us.record(h.tick_to_plant_us);
         self.plant_to_command_us.record(h.plant_to_command_us);
         self.command_to_plant_us.record(h.command_to_plant_us);

@@ -1,6 +1,11 @@
 //! The run summary of the `--summary-json` contract, and the tracking metrics computed from the
 //! tick records.
 
+pub mod nodes;
+pub mod progress;
+pub mod table;
+pub mod tally;
+
 use crate::record::TickRecord;
 use serde::{Deserialize, Serialize};
 
@@ -76,9 +81,9 @@ impl PositionError {
 }
 
 impl Metrics {
-    /// The metrics of `records` (the rig takes them in one at a time: [`crate::stats::TickStats`]).
+    /// The metrics of `records` (the rig takes them in one at a time: [`crate::summary::tally::TickStats`]).
     pub fn of(records: &[TickRecord]) -> Self {
-        let mut stats = crate::stats::TickStats::default();
+        let mut stats = crate::summary::tally::TickStats::default();
         for r in records {
             stats.push(r);
         }
@@ -134,7 +139,7 @@ pub struct SwapSummary {
     pub jump_rad: Option<f64>,
 }
 
-/// Percentiles of each part of the loop latency (see `rig::assemble::Hops`), µs.
+/// Percentiles of each part of the loop latency (see `rig::assembler::Hops`), µs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct HopLatency {
     /// Tick sent → the plant's Truth sent (one hop and the plant's step).
@@ -209,33 +214,57 @@ pub struct RunSummary {
     /// Every node process of the run, restarted and swapped-out ones included: the counters it
     /// printed at exit, its exit status and whether the supervisor had to kill it.
     #[serde(default)]
-    pub nodes: Vec<serde_json::Value>,
+    pub nodes: Vec<nodes::NodeSummary>,
     /// Real-time scheduling: the kernel, and what each process actually got.
     #[serde(default)]
     pub realtime: crate::realtime::RealtimeSummary,
 }
 
-/// Each node's counters with how it ended, for [`RunSummary::nodes`].
-pub fn node_reports(exits: &[crate::rig::children::NodeExit]) -> Vec<serde_json::Value> {
-    exits
-        .iter()
-        .map(|e| {
-            let mut v = e
-                .counters
-                .clone()
-                .filter(serde_json::Value::is_object)
-                .unwrap_or_else(|| serde_json::json!({ "node": e.name }));
-            v["exit"] = e.status.map(|s| s.to_string()).into();
-            v["killed"] = e.killed.into();
-            v
-        })
-        .collect()
-}
-
-/// Sums the `rejected` counters the nodes printed at exit.
-pub fn rejected_total(exits: &[crate::rig::children::NodeExit]) -> u64 {
-    exits
-        .iter()
-        .filter_map(|e| e.counters.as_ref()?.get("rejected")?.as_u64())
-        .sum()
+/// The summary of a flown run.
+pub fn summarize(
+    config: &crate::config::setup::RunConfig,
+    lockstep: bool,
+    run_id: &str,
+    o: &crate::rig::RigOutcome,
+) -> RunSummary {
+    let m = o.stats.metrics();
+    let ticks = o.stats.ticks();
+    RunSummary {
+        ticks,
+        held_ticks: m.held_ticks,
+        deadline_misses: m.held_ticks,
+        rejected_samples: nodes::rejected_total(&o.node_exits),
+        swaps: o.swaps.clone(),
+        restarts: o.restarts,
+        controller: o.final_controller.clone(),
+        seed: config.seed,
+        rms_error: m.rms_error,
+        max_abs_input_rad: m.max_abs_input_rad,
+        max_abs_demand_rad: m.max_abs_demand_rad,
+        saturated_fraction: m.saturated_fraction,
+        loop_latency_us: o.timing.loop_latency_us.percentiles(),
+        tick_jitter_us: if lockstep {
+            Percentiles::default()
+        } else {
+            o.timing.tick_jitter_us.percentiles()
+        },
+        hop_latency_us: o.timing.hop_latency(),
+        wall_time_s: o.wall_time_s,
+        ticks_per_s: if o.wall_time_s > 0.0 {
+            ticks as f64 / o.wall_time_s
+        } else {
+            0.0
+        },
+        final_position_ft: m.final_position_ft,
+        position_error_ft: m.position_error_ft,
+        frame: config.reference.frame().name().to_owned(),
+        mode: if lockstep { "lockstep" } else { "real_time" }.to_owned(),
+        run_id: run_id.to_owned(),
+        scenario: config.scenario.clone(),
+        incomplete_records: o.incomplete,
+        interrupted: o.interrupted,
+        fatal: o.fatal.clone(),
+        nodes: nodes::node_summaries(&o.node_exits),
+        realtime: crate::realtime::RealtimeSummary::of(&o.clock, &o.node_exits),
+    }
 }

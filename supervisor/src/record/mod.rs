@@ -1,6 +1,8 @@
 //! One tick of a run as recorded: what the loop saw and did. The in-process loop produces these
 //! directly; the multi-process supervisor assembles them from the samples it subscribes to.
 
+pub mod file;
+
 use serde::{Deserialize, Serialize};
 
 /// Number of plant states recorded.

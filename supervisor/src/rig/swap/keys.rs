@@ -10,7 +10,7 @@
 //! script can drive a run: `(sleep 5; echo 4) | helirig run`. `--no-keys` turns it off, like
 //! ffmpeg's `-nostdin`.
 
-use crate::named::NamedController;
+use crate::config::controllers::NamedController;
 use controller::Kind;
 use rustix::termios::{self, LocalModes, OptionalActions, Termios};
 use std::collections::BTreeMap;

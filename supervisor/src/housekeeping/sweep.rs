@@ -1,9 +1,9 @@
 //! Domains no registry entry accounts for: iceoryx2 segments of a helirig run whose supervisor
 //! never registered (a helirig from before registration came first, or a registry moved with
 //! `HELIRIG_RUN_DIR`), or whose entry went while iceoryx2 files stayed (a node directory whose
-//! process was killed while iceoryx2 created it, see `wire::RunConfig::node_census`). Their run
+//! process was killed while iceoryx2 created it, see `wire::RunDomain::node_census`). Their run
 //! ids are read off the names of this user's segments in `/dev/shm` and of the node and service
-//! files in iceoryx2's directories, and each domain is closed through iceoryx2's own API ([`wire::RunConfig::
+//! files in iceoryx2's directories, and each domain is closed through iceoryx2's own API ([`wire::RunDomain::
 //! close_domain`]: dead nodes, then the domain segment) — nothing is deleted by hand, and a
 //! domain with any node alive is left alone.
 
@@ -98,7 +98,7 @@ pub fn sweep(registered: &[String]) -> Vec<String> {
         let Ok(run_id) = wire::RunId::new(&id) else {
             continue;
         };
-        if let Ok(true) = wire::RunConfig::new(run_id).close_domain() {
+        if let Ok(true) = wire::RunDomain::new(run_id).close_domain() {
             closed.push(id);
         }
     }

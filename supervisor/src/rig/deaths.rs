@@ -1,0 +1,135 @@
+//! Deaths and restarts, in one place: every tick the supervisor asks each node process whether
+//! it has exited (a non-blocking waitpid), cleans a dead node's iceoryx2 resources at once, and
+//! acts — a dead plant ends the run, a dead estimator or controller is restarted per the
+//! scenario's `[restart]` policy, a dead shadow fails its swap.
+
+use super::flight::{Flight, Out};
+use super::process::{self, NodeExit, NodeProcess};
+use super::{EXIT_GRACE, RigError, crew};
+use std::collections::HashMap;
+use std::time::Duration;
+use wire::Role;
+
+/// The restart bookkeeping of a flight.
+#[derive(Debug, Default)]
+pub(crate) struct Restarts {
+    /// Restarts carried out.
+    pub(crate) count: u64,
+    /// Restarts used per role (the policy bounds each).
+    attempts: HashMap<Role, u32>,
+    /// Restarts due: (role, at tick).
+    due: Vec<(Role, u64)>,
+}
+
+/// How a process ended, with the last line it wrote on stderr.
+fn status_text(p: &mut NodeProcess) -> String {
+    // Give the stderr forwarder a moment to take in the last line.
+    std::thread::sleep(Duration::from_millis(5));
+    let status = p
+        .exited()
+        .map_or_else(|| "running".to_owned(), |s| s.to_string());
+    match p.last_error() {
+        Some(e) => format!("{status}: {e}"),
+        None => status,
+    }
+}
+
+/// If the process in `slot` has exited: takes and reaps it into `exits`, and says how it ended.
+fn reap_if_dead(slot: &mut Option<NodeProcess>, exits: &mut Vec<NodeExit>) -> Option<String> {
+    let p = slot.as_mut()?;
+    p.exited()?;
+    let why = status_text(p);
+    exits.extend(slot.take().map(|p| p.reap(EXIT_GRACE)));
+    Some(why)
+}
+
+impl Flight<'_> {
+    /// Notices dead processes and acts (see the module doc).
+    pub(crate) fn handle_deaths(&mut self, k: u64, out: Out<'_>) {
+        if let Some(why) = reap_if_dead(&mut self.crew.plant, &mut self.crew.exits) {
+            self.cleanup();
+            let msg = format!("plant died at tick {k} ({why}); the run cannot go on");
+            self.event(out, k, &msg);
+            self.fatal = Some(msg);
+            return;
+        }
+        if let Some(why) = reap_if_dead(&mut self.crew.estimator, &mut self.crew.exits) {
+            self.cleanup();
+            self.event(out, k, &format!("estimator died ({why})"));
+            self.schedule_restart(Role::Estimator, k, out);
+        }
+        if let Some(why) = reap_if_dead(&mut self.crew.active.process, &mut self.crew.exits) {
+            self.cleanup();
+            let id = self.crew.active.id;
+            self.event(out, k, &format!("controller-{id} died ({why})"));
+            self.schedule_restart(Role::Controller, k, out);
+        }
+        if let Some(sw) = self.swap.as_mut()
+            && let Some(p) = sw.process.as_mut()
+            && p.exited().is_some()
+        {
+            let why = status_text(p);
+            self.fail_swap(k, &format!("the new controller exited ({why})"), out);
+        }
+    }
+
+    /// Schedules a restart of `role` after the policy's backoff, or ends the run when the
+    /// policy's attempts are used up.
+    fn schedule_restart(&mut self, role: Role, k: u64, out: Out<'_>) {
+        let policy = self.setup.config.restart;
+        let used = self.restarts.attempts.entry(role).or_insert(0);
+        if *used >= policy.attempts {
+            let msg = format!(
+                "{} died at tick {k} and its {} restart attempt(s) are used up",
+                role.as_str(),
+                policy.attempts
+            );
+            self.event(out, k, &msg);
+            self.fatal = Some(msg);
+            return;
+        }
+        *used += 1;
+        self.restarts.due.push((role, k + policy.backoff_ticks));
+    }
+
+    /// Starts the nodes whose restart is due at tick `k`; in lockstep waits until each is up.
+    pub(crate) fn start_restarts(&mut self, k: u64, out: Out<'_>) -> Result<(), RigError> {
+        let (now, later): (Vec<_>, Vec<_>) = std::mem::take(&mut self.restarts.due)
+            .into_iter()
+            .partition(|(_, at)| *at <= k);
+        self.restarts.due = later;
+        for (role, _) in now {
+            self.ready_seen.remove(&role.ready_event_id());
+            let process = match role {
+                Role::Estimator => {
+                    let args =
+                        crew::node_args("estimator", self.opts, &self.config_json, self.spin);
+                    process::spawn(&self.opts.exe, "estimator", &args, self.opts.run_token)
+                        .map_err(|source| RigError::Spawn {
+                            name: "estimator".into(),
+                            source,
+                        })?
+                }
+                _ => crew::spawn_controller(
+                    &self.crew.active.launch,
+                    self.crew.active.id,
+                    self.setup.config.controller.bumpless,
+                    self.opts,
+                    &self.config_json,
+                    self.spin,
+                )?,
+            };
+            let name = process.name.clone();
+            match role {
+                Role::Estimator => self.crew.estimator = Some(process),
+                _ => self.crew.active.process = Some(process),
+            }
+            self.restarts.count += 1;
+            self.event(out, k, &format!("restarted {name}"));
+            if self.opts.lockstep {
+                self.wait_ready_event(role, out, |f| f.crew.any_exited())?;
+            }
+        }
+        Ok(())
+    }
+}
