@@ -7,7 +7,7 @@ use crate::lqi::{self, LqiWeights};
 use crate::mixed::{self, MixedWeights};
 pub use crate::robust::DesignInput;
 use crate::robust::PlantWeights;
-use crate::runtime::Measurement;
+use crate::runtime::Feedback;
 use lti::LtiError;
 use serde::{Deserialize, Serialize};
 
@@ -49,7 +49,7 @@ pub fn design(
             let d = lqi::design(input.discrete, &weights.lqi)?;
             let mut form = d.form;
             if kind == Kind::Lqgi {
-                form.measurement = Measurement::Estimate;
+                form.measurement = Feedback::Estimate;
             }
             Ok(Design {
                 kind,

@@ -15,4 +15,4 @@ pub mod run;
 pub mod runtime;
 
 pub use design::{Design, DesignWeights, Kind};
-pub use runtime::{DiscreteController, Measurement, RuntimeForm};
+pub use runtime::{DiscreteController, Feedback, RuntimeForm};

@@ -1,7 +1,7 @@
 //! Discrete linear-quadratic tracking with integral action (LQI), exactly as the paper's
 //! section 3.1, and its runtime form.
 
-use crate::runtime::{Measurement, RuntimeForm};
+use crate::runtime::{Feedback, RuntimeForm};
 use lti::{LtiError, StateSpace, eig};
 use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
@@ -102,7 +102,7 @@ pub fn design(plant: &StateSpace, w: &LqiWeights) -> Result<LqiDesign, LtiError>
         cc: -kz,
         dc,
         ts_s,
-        measurement: Measurement::TrueState,
+        measurement: Feedback::TrueState,
         n_integrators: p,
     };
     Ok(LqiDesign {

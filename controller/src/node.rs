@@ -8,7 +8,7 @@
 //! ([`DiscreteController::initialize_bumpless`], with `Truth::applied_u_rad`). Its first active
 //! output therefore continues the old controller's input instead of jumping.
 
-use crate::runtime::{DiscreteController, Measurement as Source};
+use crate::runtime::{DiscreteController, Feedback};
 use nalgebra::DVector;
 use wire::{Command, Estimate, Measurement, N_INPUTS, SampleHeader, Tick, Truth};
 
@@ -79,7 +79,7 @@ impl ControllerNode {
     }
 
     /// What this controller measures.
-    pub fn source(&self) -> Source {
+    pub fn source(&self) -> Feedback {
         self.controller.form().measurement
     }
 
@@ -106,9 +106,9 @@ impl ControllerNode {
     /// Truth k: the true state (full-state designs) and the input applied at k−1 (bumpless
     /// tracking).
     pub fn on_truth(&mut self, truth: &Truth) {
-        let wanted = self.source() == Source::TrueState || self.tracking();
+        let wanted = self.source() == Feedback::TrueState || self.tracking();
         if wanted && self.accept(truth.header.run_token, truth.is_finite()) {
-            if self.source() == Source::TrueState {
+            if self.source() == Feedback::TrueState {
                 self.measured = Some((truth.header.tick, DVector::from_row_slice(truth.x())));
             }
             self.applied = Some((truth.header.tick, truth.applied_u_rad));
@@ -122,14 +122,14 @@ impl ControllerNode {
 
     /// Estimate k (used by estimate-feedback designs).
     pub fn on_estimate(&mut self, e: &Estimate) {
-        if self.source() == Source::Estimate && self.accept(e.header.run_token, e.is_finite()) {
+        if self.source() == Feedback::Estimate && self.accept(e.header.run_token, e.is_finite()) {
             self.measured = Some((e.header.tick, DVector::from_row_slice(e.x_hat())));
         }
     }
 
     /// Measurement k (used by output-feedback designs).
     pub fn on_measurement(&mut self, m: &Measurement) {
-        if self.source() == Source::Outputs && self.accept(m.header.run_token, m.is_finite()) {
+        if self.source() == Feedback::Outputs && self.accept(m.header.run_token, m.is_finite()) {
             self.measured = Some((m.header.tick, DVector::from_row_slice(&m.y_body_ftps)));
         }
     }

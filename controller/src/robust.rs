@@ -25,7 +25,7 @@
 //! `z[k+1] = z[k] + Ts (r[k] − y[k])`, as the first 3 controller states, so anti-windup holds
 //! them: `x_c = [z; ξ]`, `e = [r; y]`, measurement = outputs.
 
-use crate::runtime::{Measurement, RuntimeForm};
+use crate::runtime::{Feedback, RuntimeForm};
 use lti::synth::GeneralizedPlant;
 use lti::{LtiError, StateSpace, c2d, eig};
 use nalgebra::{Complex, DMatrix, DVector};
@@ -210,7 +210,7 @@ pub fn output_feedback_form(k: &StateSpace, ts_s: f64) -> Result<RuntimeForm, Lt
         cc,
         dc,
         ts_s,
-        measurement: Measurement::Outputs,
+        measurement: Feedback::Outputs,
         n_integrators: P,
     })
 }
@@ -233,7 +233,7 @@ pub fn state_feedback_form(f: &DMatrix<f64>, h: &DMatrix<f64>, ts_s: f64) -> Run
         cc: f.columns(n, P).into_owned(),
         dc,
         ts_s,
-        measurement: Measurement::TrueState,
+        measurement: Feedback::TrueState,
         n_integrators: P,
     }
 }
@@ -253,8 +253,8 @@ pub fn discrete_loop_eigenvalues(
     let (f, g, h) = (plant.a(), plant.b(), plant.c());
     let n = f.nrows();
     let meas = match form.measurement {
-        Measurement::Outputs => h.clone(),
-        Measurement::TrueState | Measurement::Estimate => DMatrix::identity(n, n),
+        Feedback::Outputs => h.clone(),
+        Feedback::TrueState | Feedback::Estimate => DMatrix::identity(n, n),
     };
     let nm = meas.nrows();
     lti::check::shape(

@@ -2,7 +2,7 @@
 //! the measurement its design uses, publishes Command.
 
 use crate::node::{ControllerCounters, ControllerNode};
-use crate::runtime::Measurement as Source;
+use crate::runtime::Feedback;
 use core::time::Duration;
 use wire::ports::{
     NODE_SUBSCRIBER_BUFFER, SamplePublisher, SampleSubscriber, WakeNotifier, notify, receive_next,
@@ -51,17 +51,17 @@ impl ControllerTask {
     fn take_measurements(&mut self) -> Result<(), WireError> {
         let source = self.logic.source();
         while let Some(x) = receive_next(&self.truths)? {
-            if source == Source::TrueState || self.logic.tracking() {
+            if source == Feedback::TrueState || self.logic.tracking() {
                 self.logic.on_truth(&x);
             }
         }
         while let Some(e) = receive_next(&self.estimates)? {
-            if source == Source::Estimate {
+            if source == Feedback::Estimate {
                 self.logic.on_estimate(&e);
             }
         }
         while let Some(m) = receive_next(&self.measurements)? {
-            if source == Source::Outputs {
+            if source == Feedback::Outputs {
                 self.logic.on_measurement(&m);
             }
         }

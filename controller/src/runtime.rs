@@ -5,10 +5,10 @@
 use lti::check;
 use nalgebra::{DMatrix, DVector};
 
-/// What a controller's measurement part of `e` is.
+/// The feedback a controller's `e` carries after the reference: what the design measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Measurement {
+pub enum Feedback {
     /// The plant's true state (full-state designs: LQI, full-information H2/H∞).
     TrueState,
     /// The Kalman estimate x̂ (LQGI).
@@ -20,7 +20,7 @@ pub enum Measurement {
 /// The runtime form of a discrete controller at sample time `ts_s`.
 ///
 /// `e = [r; m]` stacks the reference (3 body velocities, ft/s) and the measurement `m` (see
-/// [`Measurement`]). The first `n_integrators` controller states are the tracking integrators
+/// [`Feedback`]). The first `n_integrators` controller states are the tracking integrators
 /// `z[k+1] = z[k] + Ts (r − y)`: anti-windup holds them while an input saturates.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RuntimeForm {
@@ -35,7 +35,7 @@ pub struct RuntimeForm {
     /// Sample time, s.
     pub ts_s: f64,
     /// What the measurement part of `e` is.
-    pub measurement: Measurement,
+    pub measurement: Feedback,
     /// Number of leading controller states that are tracking integrators.
     pub n_integrators: usize,
 }

@@ -5,7 +5,7 @@
 
 use controller::design::{Design, DesignInput, DesignWeights, Kind, design};
 use controller::mixed::MixedWeights;
-use controller::{DiscreteController, Measurement};
+use controller::{DiscreteController, Feedback};
 use lti::{LtiError, eig};
 use nalgebra::DVector;
 
@@ -89,7 +89,7 @@ fn runtime_form_runs_the_integrators_first_and_tracks() -> Result<(), LtiError> 
         let f = &d.form;
         assert_eq!(
             (f.measurement, f.n_integrators, f.n_e()),
-            (Measurement::Outputs, 3, 6)
+            (Feedback::Outputs, 3, 6)
         );
         for i in 0..3 {
             for j in 0..f.n_states() {

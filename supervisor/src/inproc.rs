@@ -5,7 +5,7 @@
 use crate::config::setup::{Setup, SetupError};
 use crate::guidance::VehiclePose;
 use crate::record::{N_STATES, TickRecord};
-use controller::{DiscreteController, Kind, Measurement};
+use controller::{DiscreteController, Feedback, Kind};
 use nalgebra::DVector;
 
 /// Wire id of the first controller of a run (the rig numbers controller processes from 1).
@@ -47,9 +47,9 @@ pub fn fly_with(setup: &Setup, mut controller: DiscreteController, ticks: u64) -
         let est = filter.step(&DVector::from_row_slice(&y), &u_prev);
         // Controller, on Estimate k / Truth k with r_k.
         let m: DVector<f64> = match measurement {
-            Measurement::TrueState => x.clone(),
-            Measurement::Estimate => est.x_hat.clone(),
-            Measurement::Outputs => DVector::from_row_slice(&y),
+            Feedback::TrueState => x.clone(),
+            Feedback::Estimate => est.x_hat.clone(),
+            Feedback::Outputs => DVector::from_row_slice(&y),
         };
         let e = DVector::from_iterator(
             3 + m.len(),

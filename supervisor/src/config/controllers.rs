@@ -4,7 +4,7 @@
 //! like a built-in kind; `helirig swap --to-command LINE` starts one that is not declared.
 
 use controller::Kind;
-use controller::runtime::Measurement as Source;
+use controller::runtime::Feedback;
 use serde::{Deserialize, Serialize};
 
 /// A declared controller program.
@@ -16,11 +16,11 @@ pub struct NamedController {
     /// What the program measures (`true_state`, `estimate` or `outputs`): in lockstep the
     /// supervisor waits for its command only while that input flows (default `true_state`).
     #[serde(default = "default_measures")]
-    pub measures: Source,
+    pub measures: Feedback,
 }
 
-fn default_measures() -> Source {
-    Source::TrueState
+fn default_measures() -> Feedback {
+    Feedback::TrueState
 }
 
 /// Longest name (it travels in the swap response's fixed-size kind fields).
@@ -158,7 +158,7 @@ mod tests {
         let mut declared = std::collections::BTreeMap::new();
         let c = NamedController {
             command: vec!["python3".into(), "law.py".into()],
-            measures: Source::Estimate,
+            measures: Feedback::Estimate,
         };
         declared.insert("pylqi".to_owned(), c.clone());
         assert_eq!(resolve(&declared, "h2"), Ok(Target::Builtin(Kind::H2)));

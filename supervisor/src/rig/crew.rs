@@ -6,7 +6,7 @@ use super::process::{self, NodeExit, NodeProcess};
 use super::{EXIT_GRACE, READY_TIMEOUT, RigError, RigOptions};
 use crate::config::setup::Setup;
 use controller::Kind;
-use controller::runtime::Measurement as Source;
+use controller::runtime::Feedback;
 use iceoryx2::node::Node;
 use iceoryx2::prelude::EventId;
 use std::collections::HashSet;
@@ -49,7 +49,7 @@ pub struct ActiveController {
     /// How it is started (a restart starts it the same way, with the same id).
     pub launch: Launch,
     /// What it measures (decides what a lockstep tick waits for during a measurement drop).
-    pub source: Source,
+    pub source: Feedback,
     /// The process; `None` while it is dead and not yet restarted.
     pub process: Option<NodeProcess>,
 }
@@ -148,7 +148,7 @@ pub fn spawn_controller(
 
 /// The controller a flight starts with, and what it measures: the scenario's named program,
 /// its external command, or its built-in kind.
-pub(crate) fn first_controller(setup: &Setup) -> (Launch, Source) {
+pub(crate) fn first_controller(setup: &Setup) -> (Launch, Feedback) {
     let cfg = &setup.config;
     let named = cfg
         .controller
@@ -158,12 +158,12 @@ pub(crate) fn first_controller(setup: &Setup) -> (Launch, Source) {
     match (&cfg.controller.command, named) {
         (_, Some((name, c))) => (Launch::Named(name.clone(), c.command.clone()), c.measures),
         // An external controller is assumed to use the true state (see README).
-        (Some(cmd), None) => (Launch::External(cmd.clone()), Source::TrueState),
+        (Some(cmd), None) => (Launch::External(cmd.clone()), Feedback::TrueState),
         (None, None) => {
             let kind = cfg.controller.kind;
             let source = setup
                 .design(kind)
-                .map_or(Source::TrueState, |d| d.form.measurement);
+                .map_or(Feedback::TrueState, |d| d.form.measurement);
             (Launch::Builtin(kind), source)
         }
     }
@@ -179,7 +179,7 @@ impl Crew {
         opts: &RigOptions,
         config_json: &str,
         (plant_spin, spin): (Duration, Duration),
-        (launch, source): (Launch, Source),
+        (launch, source): (Launch, Feedback),
     ) -> Result<Self, RigError> {
         let spawn = |name: &str, args: &[String]| {
             process::spawn(&opts.exe, name, args, opts.run_token).map_err(|source| {

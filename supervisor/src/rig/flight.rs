@@ -14,7 +14,7 @@ use super::wiring::{SupervisorPorts, Wakes};
 use super::{LOCKSTEP_TICK_TIMEOUT, READY_TIMEOUT, RigError, RigOptions, RigOutput};
 use crate::config::setup::Setup;
 use crate::summary::SwapSummary;
-use controller::runtime::Measurement as Source;
+use controller::runtime::Feedback;
 use iceoryx2::prelude::EventId;
 use std::collections::{HashSet, VecDeque};
 use std::time::{Duration, Instant};
@@ -215,8 +215,8 @@ impl Flight<'_> {
     ) -> Result<(), RigError> {
         let applied = EventId::new(APPLIED_EVENT);
         let est_alive = self.crew.estimator.is_some();
-        let fed = |s: Source| {
-            (s == Source::TrueState || !dropped) && (s != Source::Estimate || est_alive)
+        let fed = |s: Feedback| {
+            (s == Feedback::TrueState || !dropped) && (s != Feedback::Estimate || est_alive)
         };
         let expect_estimate = est_alive && !dropped;
         let act = &self.crew.active;

@@ -171,7 +171,7 @@ mod tests {
         assert!(help(&none).contains("4 hinf"), "{}", help(&none));
         let c = NamedController {
             command: vec!["python3".into()],
-            measures: controller::runtime::Measurement::TrueState,
+            measures: controller::runtime::Feedback::TrueState,
         };
         let declared: BTreeMap<String, NamedController> = ["zeta", "alpha"]
             .into_iter()

@@ -14,7 +14,7 @@ mod shadow;
 
 use super::crew::Launch;
 use super::process::NodeProcess;
-use controller::runtime::Measurement as Source;
+use controller::runtime::Feedback;
 use std::thread::JoinHandle;
 use wire::Command;
 
@@ -54,7 +54,7 @@ pub struct SwapOrder {
     pub to: String,
     /// A program's command line instead (`helirig swap --to-command`).
     pub command: Option<String>,
-    /// Source.
+    /// Feedback.
     pub origin: Origin,
 }
 
@@ -63,8 +63,8 @@ pub struct SwapOrder {
 pub enum Phase {
     /// The supervisor checks the design on a thread; the result is what the design measures
     /// (for an external program: what it declares, at once).
-    Designing(Option<JoinHandle<Result<Source, String>>>),
-    /// The process is starting; up once its first command is seen.
+    Designing(Option<JoinHandle<Result<Feedback, String>>>),
+    /// The process is starting; up once its readiness event (ports open) is seen.
     Starting,
     /// Up, in shadow: consecutive consistent commands so far.
     Shadow(u32),
@@ -90,7 +90,7 @@ pub struct Swap {
     /// The new controller's process (from `Starting` on).
     pub process: Option<NodeProcess>,
     /// What the new design measures (known from `Starting` on).
-    pub source: Source,
+    pub source: Feedback,
 }
 
 impl Swap {

@@ -9,7 +9,7 @@ use crate::rig::RigError;
 use crate::rig::crew::{self, Launch};
 use crate::rig::flight::{Flight, Out};
 use crate::summary::SwapSummary;
-use controller::runtime::Measurement as Source;
+use controller::runtime::Feedback;
 use iceoryx2::prelude::EventId;
 use std::time::Duration;
 use wire::ports::{notify, send};
@@ -111,7 +111,7 @@ impl Flight<'_> {
             ),
             Target::Command(words) => (
                 Launch::External(words),
-                std::thread::spawn(|| Ok(Source::TrueState)),
+                std::thread::spawn(|| Ok(Feedback::TrueState)),
             ),
         };
         let to = launch.label();
@@ -130,7 +130,7 @@ impl Flight<'_> {
             started: k,
             phase: Phase::Designing(Some(design)),
             process: None,
-            source: Source::Outputs,
+            source: Feedback::Outputs,
         });
     }
 
