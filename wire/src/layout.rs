@@ -9,9 +9,8 @@ use core::mem::{align_of, offset_of, size_of};
 use iceoryx2::prelude::ZeroCopySend;
 use iceoryx2::service::static_config::message_type_details::{TypeDetail, TypeVariant};
 
-use crate::samples::{
-    Command, Control, Estimate, Measurement, SampleHeader, SwapRequest, SwapResponse, Tick, Truth,
-};
+use crate::control::{Control, SwapRequest, SwapResponse};
+use crate::samples::{Command, Estimate, Measurement, SampleHeader, Tick, Truth};
 
 /// One field of a sample.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -6,8 +6,10 @@
 #![deny(unsafe_code)]
 
 pub mod anticipate;
+pub mod control;
 pub mod endpoint;
 pub mod error;
+mod fixed_str;
 pub mod layout;
 pub mod names;
 mod orphans;
@@ -18,6 +20,7 @@ pub mod task;
 pub mod wake;
 
 pub use anticipate::TickSchedule;
+pub use control::{Control, ControlKind, SwapRequest, SwapResponse};
 pub use endpoint::{Endpoint, ExitReason};
 pub use error::WireError;
 pub use names::{APPLIED_EVENT, READY_BASE, Role, ServiceNames, Topic};

@@ -25,12 +25,11 @@ use iceoryx2::service::builder::request_response::{
 };
 use iceoryx2::service::port_factory::{event, publish_subscribe, request_response};
 
+use crate::control::{Control, SwapRequest, SwapResponse};
 use crate::error::WireError;
 use crate::names::{Role, ServiceNames, Topic};
 use crate::run::RunDomain;
-use crate::samples::{
-    Command, Control, Estimate, Measurement, SwapRequest, SwapResponse, Tick, Truth, WIRE_VERSION,
-};
+use crate::samples::{Command, Estimate, Measurement, Tick, Truth, WIRE_VERSION};
 
 /// The iceoryx2 service variant used for every port of the rig (inter-process, single-threaded ports).
 pub type Transport = iceoryx2::service::ipc::Service;

@@ -138,7 +138,7 @@ impl RunDomain {
     }
 
     /// Counts the nodes of this run that are alive, dead (stale), in creation or inaccessible,
-    /// and the orphaned node directories (see [`crate::orphans`]).
+    /// and the orphaned node directories (see `wire/src/orphans`).
     pub fn node_census(&self) -> Result<NodeCensus, WireError> {
         let config = self.iceoryx2_config()?;
         let mut census = NodeCensus::default();
@@ -166,7 +166,7 @@ impl RunDomain {
     }
 
     /// Removes the node directories of this run whose process died before iceoryx2 created
-    /// their monitor (see [`crate::orphans`]); returns how many.
+    /// their monitor (see `wire/src/orphans`); returns how many.
     fn remove_orphans(&self) -> Result<usize, WireError> {
         let config = self.iceoryx2_config()?;
         let mut listed = BTreeSet::new();
@@ -345,6 +345,6 @@ pub struct NodeCensus {
     /// live process, no monitor yet.
     pub other: usize,
     /// Node directories whose process died before iceoryx2 created their monitor; no
-    /// dead-node cleanup sees them ([`crate::orphans`]).
+    /// dead-node cleanup sees them (`wire/src/orphans`).
     pub orphaned: usize,
 }

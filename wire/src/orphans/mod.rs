@@ -262,7 +262,7 @@ pub(crate) fn remove_unfinished_services(config: &Config) -> Result<usize, WireE
     Ok(removed)
 }
 
-/// Removes the node directories that are empty and older than [`CREATION_MAX`], of any
+/// Removes the node directories that are empty and older than `CREATION_MAX` (10 s), of any
 /// domain: what a process killed between creating a node's directory and writing its details
 /// leaves (no prefix names its domain). Removal only succeeds on an empty directory, so a node
 /// in creation at that moment keeps its own. Returns how many were removed.
