@@ -90,7 +90,7 @@ impl GuidanceSettings {
 
 /// What guidance needs of the vehicle at one tick: a Truth's pose and motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VehiclePose {
+pub(crate) struct VehiclePose {
     /// The tick this pose is of.
     pub tick: u64,
     /// Position (north, east, down), ft.
@@ -105,7 +105,7 @@ pub struct VehiclePose {
 
 impl VehiclePose {
     /// The pose a Truth reports.
-    pub fn from_truth(truth: &Truth) -> Self {
+    pub(crate) fn from_truth(truth: &Truth) -> Self {
         Self::from_state(
             truth.header.tick,
             truth.position_world_ft,
@@ -115,7 +115,7 @@ impl VehiclePose {
     }
 
     /// The pose of tick `tick` from the plant's state vector and integrated path.
-    pub fn from_state(
+    pub(crate) fn from_state(
         tick: u64,
         position_world_ft: [f64; 3],
         attitude_rad: [f64; 3],
@@ -133,7 +133,7 @@ impl VehiclePose {
 
     /// The position and attitude at tick `k` (≥ this pose's tick): the plant's own Euler steps
     /// at this pose's velocity (exact for k = tick + 1); φ and θ are kept.
-    pub fn predicted(&self, k: u64, ts_s: f64) -> ([f64; 3], [f64; 3]) {
+    pub(crate) fn predicted(&self, k: u64, ts_s: f64) -> ([f64; 3], [f64; 3]) {
         let mut position = self.position_world_ft;
         let mut attitude = self.attitude_rad;
         // At most a second ahead: an older pose is stale and is not extrapolated further.
@@ -154,7 +154,7 @@ impl VehiclePose {
 
 /// The guidance law of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Guidance {
+pub(crate) struct Guidance {
     frame: Frame,
     settings: GuidanceSettings,
     ts_s: f64,
@@ -173,7 +173,12 @@ impl Guidance {
     /// The body-frame velocity reference (u, v, w), ft/s, for tick `k` with `target` the
     /// trajectory at t_k and `pose` the newest known pose (`None` before the first Truth: the
     /// vehicle at rest at the origin, as the plant starts).
-    pub fn body_reference(&self, k: u64, target: &Target, pose: Option<&VehiclePose>) -> [f64; 3] {
+    pub(crate) fn body_reference(
+        &self,
+        k: u64,
+        target: &Target,
+        pose: Option<&VehiclePose>,
+    ) -> [f64; 3] {
         if self.frame == Frame::Body {
             return target.velocity_ftps;
         }
@@ -192,7 +197,7 @@ impl Guidance {
 }
 
 /// `R_world_from_body(φ, θ, ψ)ᵀ · v`: a world-frame vector in body axes.
-pub fn body_from_world(attitude_rad: [f64; 3], v_world: [f64; 3]) -> [f64; 3] {
+pub(crate) fn body_from_world(attitude_rad: [f64; 3], v_world: [f64; 3]) -> [f64; 3] {
     let r = plant::sim::world_from_body(attitude_rad);
     let mut body = [0.0; 3];
     for (i, b) in body.iter_mut().enumerate() {

@@ -9,7 +9,7 @@ use controller::{DiscreteController, Feedback, Kind};
 use nalgebra::DVector;
 
 /// Wire id of the first controller of a run (the rig numbers controller processes from 1).
-pub const FIRST_CONTROLLER_ID: u32 = 1;
+pub(crate) const FIRST_CONTROLLER_ID: u32 = 1;
 
 /// Flies `setup`'s scenario with controller `kind` for `ticks` ticks and returns every tick.
 ///
@@ -21,7 +21,11 @@ pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, Set
 
 /// Flies `setup`'s scenario with an already designed `controller` (at zero state) for `ticks`
 /// ticks: [`fly`] without the design, for sweeps that fly one design on many seeds.
-pub fn fly_with(setup: &Setup, mut controller: DiscreteController, ticks: u64) -> Vec<TickRecord> {
+pub(crate) fn fly_with(
+    setup: &Setup,
+    mut controller: DiscreteController,
+    ticks: u64,
+) -> Vec<TickRecord> {
     let ts_s = setup.config.ts_s;
     let mut plant = setup.plant_sim();
     let mut filter = setup.filter();

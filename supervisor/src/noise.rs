@@ -7,7 +7,7 @@ use rand_distr::{Distribution, StandardNormal};
 
 /// Noise of one tick.
 #[derive(Debug, Clone, PartialEq)]
-pub struct TickNoise {
+pub(crate) struct TickNoise {
     /// Process noise, one entry per channel of Γ.
     pub w: Vec<f64>,
     /// Measurement noise on u, v, w, ft/s.
@@ -17,7 +17,7 @@ pub struct TickNoise {
 /// Gaussian white noise with per-channel standard deviations. Xoshiro256++ is used because
 /// its output is specified and portable, so a recorded seed replays on any machine.
 #[derive(Debug, Clone)]
-pub struct NoiseSource {
+pub(crate) struct NoiseSource {
     rng: Xoshiro256PlusPlus,
     process_sigma: Vec<f64>,
     measurement_sigma_ftps: [f64; 3],
@@ -42,7 +42,7 @@ impl NoiseSource {
     }
 
     /// Draws tick k's noise: first w (channel order), then v (u, v, w).
-    pub fn draw(&mut self) -> TickNoise {
+    pub(crate) fn draw(&mut self) -> TickNoise {
         let gain = if self.enabled { 1.0 } else { 0.0 };
         let mut normal = || -> f64 { StandardNormal.sample(&mut self.rng) };
         let w = self

@@ -59,7 +59,7 @@ pub struct Target {
 
 /// Largest number of waypoints a trajectory may have (the configuration travels to the nodes
 /// on their command line; a 128 KiB argument holds about this many).
-pub const MAX_WAYPOINTS: usize = 2000;
+pub(crate) const MAX_WAYPOINTS: usize = 2000;
 
 /// The trajectory (perturbations about the model's trim flight).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -202,7 +202,7 @@ impl Reference {
     ///
     /// # Errors
     /// The message names the file and the line.
-    pub fn load_csv(&mut self, base_dir: &std::path::Path) -> Result<(), String> {
+    pub(crate) fn load_csv(&mut self, base_dir: &std::path::Path) -> Result<(), String> {
         let Reference::Waypoints {
             points,
             csv: Some(path),

@@ -12,7 +12,7 @@ use plots::{Corner, Figure, HLine, Interval, Panel, Rgb, Series, Stroke};
 use std::path::{Path, PathBuf};
 
 /// Each design's color (the paper's order).
-pub fn design_color(k: Kind) -> Rgb {
+pub(crate) fn design_color(k: Kind) -> Rgb {
     match k {
         Kind::Lqi => Rgb(31, 119, 180),
         Kind::Lqgi => Rgb(255, 127, 14),

@@ -37,7 +37,7 @@ fn claimed(f: &FindingRow) -> String {
 }
 
 /// The verdict table in Markdown: one row per finding.
-pub fn verdict_table(r: &Report) -> String {
+pub(crate) fn verdict_table(r: &Report) -> String {
     let mut out = String::from(
         "| # | the paper (where) | test on one seed | measured (mean [95 % interval]) | holds on | verdict | reason found where it disagrees |\n\
          |---|---|---|---|---|---|---|\n",
@@ -64,7 +64,7 @@ pub fn verdict_table(r: &Report) -> String {
 }
 
 /// The world-frame helix's position error per design, in Markdown.
-pub fn position_table(r: &Report) -> String {
+pub(crate) fn position_table(r: &Report) -> String {
     let mut out = String::from(
         "| design | rms horizontal [ft] | final horizontal [ft] | rms error u / v / w [ft/s] |\n|---|---|---|---|\n",
     );

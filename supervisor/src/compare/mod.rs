@@ -86,7 +86,7 @@ pub struct RunResult {
 
 impl Campaign {
     /// The seeds, in order.
-    pub fn seed_list(&self) -> Vec<u64> {
+    pub(crate) fn seed_list(&self) -> Vec<u64> {
         (0..self.seeds).map(|i| self.first_seed + i).collect()
     }
 

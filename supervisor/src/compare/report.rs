@@ -11,10 +11,10 @@ use controller::Kind;
 use serde::{Deserialize, Serialize};
 
 /// Version of the report's keys (README "Comparing the designs").
-pub const REPORT_FORMAT: u32 = 1;
+pub(crate) const REPORT_FORMAT: u32 = 1;
 
 /// The paper the findings are from.
-pub const PAPER: &str = "Mahmoud & Koesdwiady (2012), Improved digital tracking controller \
+pub(crate) const PAPER: &str = "Mahmoud & Koesdwiady (2012), Improved digital tracking controller \
                          design for pilot-scale unmanned helicopter, §4 and Fig. 12";
 
 /// A metric's name and definition.
@@ -86,9 +86,9 @@ pub struct RunRow {
 /// The report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
-    /// [`REPORT_FORMAT`].
+    /// `REPORT_FORMAT`.
     pub format: u32,
-    /// [`PAPER`].
+    /// `PAPER`.
     pub paper: String,
     /// What was flown.
     pub flights: Flights,

@@ -1,14 +1,14 @@
 //! The time series a comparison keeps of its first seed's runs, for the figures: every
-//! [`TRACE_EVERY_TICKS`]-th tick of what the paper plots.
+//! `TRACE_EVERY_TICKS`-th tick of what the paper plots.
 
 use crate::record::TickRecord;
 use serde::{Deserialize, Serialize};
 
 /// One sample is kept every this many ticks (10 Hz at the paper's 100 Hz: the loops' time
 /// constants are 0.5 s and more, and a 100 s run stays 1000 points per series).
-pub const TRACE_EVERY_TICKS: usize = 10;
+pub(crate) const TRACE_EVERY_TICKS: usize = 10;
 
-/// A run's time series at [`TRACE_EVERY_TICKS`].
+/// A run's time series at `TRACE_EVERY_TICKS`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Trace {
     /// Sim time, s.
@@ -27,7 +27,7 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// The first record of every block of [`TRACE_EVERY_TICKS`] records (and the last record);
+    /// The first record of every block of `TRACE_EVERY_TICKS` records (and the last record);
     /// the demand of a block is, per input, its value of largest magnitude in the block, so
     /// that a figure shows every excursion past the limits that the metrics count.
     pub fn of(records: &[TickRecord]) -> Self {

@@ -41,7 +41,7 @@ impl Shard {
 
     /// The positions in a list of `len` seeds that belong to this shard: the contiguous slice
     /// `[I·len/N, (I+1)·len/N)`.
-    pub fn slice(self, len: usize) -> std::ops::Range<usize> {
+    pub(crate) fn slice(self, len: usize) -> std::ops::Range<usize> {
         let at = |i: u32| (i as usize * len) / self.count as usize;
         at(self.index)..at(self.index + 1)
     }

@@ -39,7 +39,7 @@ pub fn spread(s: Option<&Spread>) -> String {
 }
 
 /// "holds on 7 of 8 seeds (0.88)".
-pub fn fraction(f: &FindingRow) -> String {
+pub(crate) fn fraction(f: &FindingRow) -> String {
     match f.fraction {
         Some(x) => format!(
             "holds on {} of {} seeds ({x:.2})",
@@ -124,7 +124,7 @@ pub fn text(r: &Report) -> String {
 /// The world-frame helix per design, as text cells: design, rms and final horizontal position
 /// error (spreads), rms velocity error u / v / w (means). The text and markdown tables both
 /// print these.
-pub fn position_rows(r: &Report) -> impl Iterator<Item = [String; 4]> + '_ {
+pub(crate) fn position_rows(r: &Report) -> impl Iterator<Item = [String; 4]> + '_ {
     r.designs
         .iter()
         .filter(|d| d.stage == Stage::HelixWorld)

@@ -24,10 +24,10 @@ fn default_measures() -> Feedback {
 }
 
 /// Longest name (it travels in the swap response's fixed-size kind fields).
-pub const NAME_MAX_LEN: usize = wire::KIND_LEN;
+pub(crate) const NAME_MAX_LEN: usize = wire::KIND_LEN;
 
 /// What is wrong with `name` as a controller name, if anything.
-pub fn name_problem(name: &str) -> Option<String> {
+pub(crate) fn name_problem(name: &str) -> Option<String> {
     let ok = |c: char| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '-';
     if name.is_empty() || name.len() > NAME_MAX_LEN || !name.chars().all(ok) {
         return Some(format!(
@@ -78,7 +78,7 @@ pub fn resolve(
 ///
 /// # Errors
 /// An unclosed quote, or no word at all.
-pub fn split_command(line: &str) -> Result<Vec<String>, String> {
+pub(crate) fn split_command(line: &str) -> Result<Vec<String>, String> {
     let (mut words, mut word, mut in_word) = (Vec::new(), String::new(), false);
     let mut chars = line.chars();
     while let Some(c) = chars.next() {

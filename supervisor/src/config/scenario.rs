@@ -253,7 +253,7 @@ impl Scenario {
     }
 
     /// The declared controllers (`[controllers.NAME]`), without their spans.
-    pub fn declared_controllers(&self) -> BTreeMap<String, NamedController> {
+    pub(crate) fn declared_controllers(&self) -> BTreeMap<String, NamedController> {
         self.controllers
             .iter()
             .map(|(n, c)| (n.clone(), c.get_ref().clone()))

@@ -41,7 +41,7 @@ impl SwapEntry {
 /// Which node a kill fault hits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum FaultNode {
+pub(crate) enum FaultNode {
     /// The plant (the run ends with an error: the plant holds the state).
     Plant,
     /// The Kalman estimator (restarted).
@@ -222,7 +222,7 @@ impl FaultEntry {
     }
 
     /// The node a kill fault hits.
-    pub fn kill_target(&self) -> Option<FaultNode> {
+    pub(crate) fn kill_target(&self) -> Option<FaultNode> {
         match self.target {
             FaultTarget::Plant => Some(FaultNode::Plant),
             FaultTarget::Estimator => Some(FaultNode::Estimator),
@@ -232,12 +232,12 @@ impl FaultEntry {
     }
 
     /// First tick of the fault.
-    pub fn start_tick(&self, ts_s: f64) -> u64 {
+    pub(crate) fn start_tick(&self, ts_s: f64) -> u64 {
         (self.at_s / ts_s).round() as u64
     }
 
     /// Whether a drop or delay fault covers tick `k`.
-    pub fn covers(&self, k: u64, ts_s: f64) -> bool {
+    pub(crate) fn covers(&self, k: u64, ts_s: f64) -> bool {
         let start = self.start_tick(ts_s);
         let n = (self.for_s / ts_s).round() as u64;
         k >= start && k < start + n.max(1)

@@ -91,7 +91,7 @@ impl RunConfig {
         (self.duration_s / self.ts_s).round() as u64
     }
 
-    /// Why the run cannot be flown as configured, if so: more than [`MAX_TICKS`] ticks, where
+    /// Why the run cannot be flown as configured, if so: more than `MAX_TICKS` ticks, where
     /// `k · Ts` (the sim time every sample carries) would no longer be exact.
     pub fn problem(&self) -> Option<String> {
         let ticks = self.duration_s / self.ts_s;
@@ -107,13 +107,13 @@ impl RunConfig {
     }
 
     /// The guidance law of the run: the trajectory's frame and the position loop.
-    pub fn guidance_law(&self) -> Guidance {
+    pub(crate) fn guidance_law(&self) -> Guidance {
         Guidance::new(self.reference.frame(), self.guidance, self.ts_s)
     }
 }
 
 /// The most ticks a run may have: 2^53, the largest count whose every `k as f64` is exact.
-pub const MAX_TICKS: u64 = 1 << 53;
+pub(crate) const MAX_TICKS: u64 = 1 << 53;
 
 /// Why a run could not be set up.
 #[derive(Debug, thiserror::Error)]
@@ -242,12 +242,12 @@ impl Setup {
     }
 
     /// The plant at rest.
-    pub fn plant_sim(&self) -> PlantSim {
+    pub(crate) fn plant_sim(&self) -> PlantSim {
         PlantSim::new(&self.plant, process_entry(self.config.noise.process_entry))
     }
 
     /// The run's noise source (the injected σ, not the design's).
-    pub fn noise_source(&self) -> NoiseSource {
+    pub(crate) fn noise_source(&self) -> NoiseSource {
         let n = &self.config.noise;
         let channels = self.plant_sim().n_process_noise();
         NoiseSource::new(

@@ -6,15 +6,15 @@ use crate::findings::metrics::RunMetrics;
 use controller::Kind;
 
 /// An overshoot of at least this much of the step counts as the paper's "overshoot", %.
-pub const OVERSHOOT_MIN_PCT: f64 = 5.0;
+pub(crate) const OVERSHOOT_MIN_PCT: f64 = 5.0;
 /// "Comparable with another controller": at most this many times H2's error.
-pub const COMPARABLE_FACTOR: f64 = 1.5;
+pub(crate) const COMPARABLE_FACTOR: f64 = 1.5;
 /// "About two times": a ratio to H2's in this range.
-pub const ABOUT_TWICE: (f64, f64) = (1.5, 3.0);
+pub(crate) const ABOUT_TWICE: (f64, f64) = (1.5, 3.0);
 
 /// One number shown per design for a finding.
 #[derive(Debug, Clone, Copy)]
-pub struct Quantity {
+pub(crate) struct Quantity {
     /// What it is ("steps", "u", "10–20 s / H2").
     pub label: &'static str,
     /// Its unit ("deg", "%", "ft/s", "x").
@@ -25,7 +25,7 @@ pub struct Quantity {
 
 /// One finding of the paper.
 #[derive(Debug, Clone, Copy)]
-pub struct Finding {
+pub(crate) struct Finding {
     /// Stable key (JSON, report).
     pub id: &'static str,
     /// The design the claim is about.
@@ -105,7 +105,7 @@ const LIMITS: &[Quantity] = &[
 const LIMITS_METRIC: &str = "max_abs_demand_deg";
 
 /// Every finding, in the paper's order.
-pub const FINDINGS: [Finding; 11] = [
+pub(crate) const FINDINGS: [Finding; 11] = [
     Finding {
         id: "lqi_within_limits",
         design: Kind::Lqi,

@@ -22,7 +22,7 @@ pub enum Verdict {
 
 impl Verdict {
     /// The word in tables.
-    pub fn word(self) -> &'static str {
+    pub(crate) fn word(self) -> &'static str {
         match self {
             Verdict::Agree => "agree",
             Verdict::Disagree => "disagree",
@@ -133,7 +133,7 @@ fn row(f: &Finding, seeds: &[SeedFlights]) -> FindingRow {
     }
 }
 
-/// Every finding of [`FINDINGS`] judged on `seeds` (one entry per seed, in seed order).
+/// Every finding of `FINDINGS` judged on `seeds` (one entry per seed, in seed order).
 pub fn judge(seeds: &[SeedFlights]) -> Vec<FindingRow> {
     FINDINGS.iter().map(|f| row(f, seeds)).collect()
 }

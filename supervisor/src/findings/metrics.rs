@@ -1,5 +1,5 @@
 //! The metrics the paper's findings are judged on, each computed from a run's tick records and
-//! defined once here ([`DEFINITIONS`] is what reports print beside the numbers).
+//! defined once here (`DEFINITIONS` is what reports print beside the numbers).
 
 use super::segments::{Segment, segments};
 use crate::record::TickRecord;
@@ -9,16 +9,16 @@ use serde::{Deserialize, Serialize};
 
 /// The last part of each step over which the steady-state error is averaged, s (half the
 /// segment if it is shorter than twice this).
-pub const STEADY_STATE_WINDOW_S: f64 = 5.0;
+pub(crate) const STEADY_STATE_WINDOW_S: f64 = 5.0;
 /// The overshoot is looked for in the first this many seconds after each step (the step
 /// responses peak within 2 s; later excursions are noise, not overshoot), s.
-pub const OVERSHOOT_WINDOW_S: f64 = 5.0;
+pub(crate) const OVERSHOOT_WINDOW_S: f64 = 5.0;
 /// The time windows of the paper's remark on the mixed design's u (§4.3: "10–20 s and
 /// 70–100 s"), s, each `[from, to)` (the last one includes its end).
-pub const U_WINDOWS_S: [(f64, f64); 2] = [(10.0, 20.0), (70.0, 100.0)];
+pub(crate) const U_WINDOWS_S: [(f64, f64); 2] = [(10.0, 20.0), (70.0, 100.0)];
 
 /// What each metric is, in words, keyed by its JSON name.
-pub const DEFINITIONS: [(&str, &str); 6] = [
+pub(crate) const DEFINITIONS: [(&str, &str); 6] = [
     (
         "max_abs_demand_deg",
         "largest |demand| of the control law before its ±30° limit, over the run and the four \
@@ -55,7 +55,7 @@ pub const DEFINITIONS: [(&str, &str); 6] = [
 ];
 
 /// The definition of metric `name` ("" if there is none).
-pub fn definition(name: &str) -> &'static str {
+pub(crate) fn definition(name: &str) -> &'static str {
     DEFINITIONS
         .iter()
         .find(|(n, _)| *n == name)
@@ -106,7 +106,7 @@ pub struct RunMetrics {
     pub overshoot_pct: AxisValues,
     /// Steady-state error per axis, ft/s.
     pub steady_state_error_ftps: AxisValues,
-    /// RMS u error in each of [`U_WINDOWS_S`], ft/s (`None`: the run does not reach it).
+    /// RMS u error in each of `U_WINDOWS_S`, ft/s (`None`: the run does not reach it).
     pub window_rms_u_ftps: Vec<Option<f64>>,
     /// Vehicle − target position, ft.
     pub position_error_ft: PositionError,

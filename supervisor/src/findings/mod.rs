@@ -1,6 +1,6 @@
 //! The paper's findings (Mahmoud & Koesdwiady 2012, *Improved digital tracking controller
 //! design for pilot-scale unmanned helicopter*, §4 and Fig. 12) as measured verdicts: each
-//! finding is a claim, a metric defined once ([`metrics::DEFINITIONS`]), a test of it on one
+//! finding is a claim, a metric defined once (`metrics::DEFINITIONS`), a test of it on one
 //! seed's flights, and, where the project's runs disagree, the reason found, in words.
 
 pub mod claims;
@@ -13,8 +13,8 @@ use controller::Kind;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
-pub use claims::{FINDINGS, Finding};
-pub use judge::{FindingRow, judge};
+pub use judge::FindingRow;
+pub use judge::judge;
 pub use metrics::RunMetrics;
 
 /// The flights a comparison makes of every design, per seed.

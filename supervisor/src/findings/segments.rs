@@ -4,10 +4,10 @@
 use crate::record::TickRecord;
 
 /// A change of the reference smaller than this is no step, ft/s.
-pub const MIN_STEP_FTPS: f64 = 0.5;
+pub(crate) const MIN_STEP_FTPS: f64 = 0.5;
 /// A segment shorter than this is no step response (a moving reference, such as the helix,
 /// changes every tick and so has none), s.
-pub const MIN_SEGMENT_S: f64 = 2.0;
+pub(crate) const MIN_SEGMENT_S: f64 = 2.0;
 
 /// One interval of constant reference that began at a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,8 +31,8 @@ impl Segment {
 }
 
 /// The step segments of `records`, in time order: each starts at a record whose reference
-/// differs from the previous record's by at least [`MIN_STEP_FTPS`] on some axis, ends where the
-/// reference next changes (by any amount) or at the end, and lasts at least [`MIN_SEGMENT_S`].
+/// differs from the previous record's by at least `MIN_STEP_FTPS` on some axis, ends where the
+/// reference next changes (by any amount) or at the end, and lasts at least `MIN_SEGMENT_S`.
 pub fn segments(records: &[TickRecord], ts_s: f64) -> Vec<Segment> {
     let changed = |k: usize, by: f64| {
         (0..3).any(|a| (records[k].reference_ftps[a] - records[k - 1].reference_ftps[a]).abs() > by)

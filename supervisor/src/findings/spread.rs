@@ -17,7 +17,7 @@ const Z975: f64 = 1.959_963_984_540_054;
 
 /// t₀.₉₇₅(ν): the table for ν ≤ 30, beyond it the Cornish–Fisher expansion of Abramowitz &
 /// Stegun 26.7.5 in 1/ν (four terms; relative error below 1e-6 for ν > 30).
-pub fn t975(dof: usize) -> f64 {
+pub(crate) fn t975(dof: usize) -> f64 {
     if dof == 0 {
         return f64::NAN;
     }

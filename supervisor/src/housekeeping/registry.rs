@@ -122,7 +122,7 @@ pub fn ensure_dir() -> Result<PathBuf, RegistryError> {
 /// itself only if nothing of the run is left: on an error path with a node still alive it stays
 /// for a later lookup.
 #[derive(Debug)]
-pub struct Registration {
+pub(crate) struct Registration {
     path: PathBuf,
     run: Option<wire::RunDomain>,
 }

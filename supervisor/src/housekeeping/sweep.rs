@@ -19,7 +19,7 @@ const SHM_DIR: &str = "/dev/shm";
 const MIN_AGE: Duration = Duration::from_secs(10);
 
 /// The run id in an iceoryx2 segment name of a helirig run: `helirig_<run id>_<40 hex>…`.
-pub fn run_id_of(file_name: &str) -> Option<&str> {
+pub(crate) fn run_id_of(file_name: &str) -> Option<&str> {
     let rest = file_name.strip_prefix("helirig_")?;
     let bytes = rest.as_bytes();
     (1..rest.len()).find_map(|i| {
@@ -31,7 +31,7 @@ pub fn run_id_of(file_name: &str) -> Option<&str> {
 
 /// Run ids of this user's helirig segments in `/dev/shm` and node files in iceoryx2's node
 /// directory whose newest file is older than [`MIN_AGE`], sorted, without duplicates.
-pub fn stale_run_ids() -> Vec<String> {
+pub(crate) fn stale_run_ids() -> Vec<String> {
     let mut newest: BTreeMap<String, SystemTime> = Default::default();
     let shm = std::path::Path::new(SHM_DIR);
     note_files(shm, run_id_of, &mut newest);
@@ -76,7 +76,7 @@ fn note_files(
 
 /// The run id in the name of one of iceoryx2's node files of a helirig run: a node's details
 /// `helirig_<run id>_node.details`, or its monitor `helirig_<run id>_<node id>.node_monitor…`.
-pub fn node_file_run_id(file_name: &str) -> Option<&str> {
+pub(crate) fn node_file_run_id(file_name: &str) -> Option<&str> {
     let rest = file_name.strip_prefix("helirig_")?;
     if let Some(id) = rest.strip_suffix("_node.details") {
         return (!id.is_empty()).then_some(id);

@@ -44,7 +44,7 @@ impl KernelInfo {
     }
 
     /// The properties from `uname -r`, `uname -v` and the `/sys/kernel/realtime` flag.
-    pub fn from_parts(release: &str, version: &str, sys_realtime: bool) -> Self {
+    pub(crate) fn from_parts(release: &str, version: &str, sys_realtime: bool) -> Self {
         let preemption = ["PREEMPT_RT", "PREEMPT_DYNAMIC", "PREEMPT_LAZY", "PREEMPT"]
             .into_iter()
             .find(|p| version.split_whitespace().any(|w| w == *p))
@@ -68,7 +68,7 @@ impl KernelInfo {
     }
 
     /// One line for the user.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         if self.preempt_rt {
             return format!("kernel {} is PREEMPT_RT", self.release);
         }
@@ -109,7 +109,7 @@ fn preemption_model(preemption: &str) -> Option<String> {
 }
 
 /// `none (voluntary) full` → `voluntary`.
-pub fn parse_debugfs_preempt(text: &str) -> Option<String> {
+pub(crate) fn parse_debugfs_preempt(text: &str) -> Option<String> {
     let start = text.find('(')?;
     let end = text[start..].find(')')? + start;
     Some(text[start + 1..end].to_owned())
@@ -128,7 +128,7 @@ fn config_model() -> Option<String> {
 }
 
 /// The `CONFIG_PREEMPT_*` choice of a kernel configuration.
-pub fn parse_config_model(config: &str) -> Option<String> {
+pub(crate) fn parse_config_model(config: &str) -> Option<String> {
     let set = |name: &str| config.lines().any(|l| l == format!("{name}=y"));
     [
         ("CONFIG_PREEMPT_NONE", "none"),
@@ -156,7 +156,7 @@ pub struct ThreadCounters {
 
 impl ThreadCounters {
     /// The calling thread's counters (zero if `/proc` is not readable).
-    pub fn of_this_thread() -> Self {
+    pub(crate) fn of_this_thread() -> Self {
         let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
         let status = std::fs::read_to_string("/proc/thread-self/status").unwrap_or_default();
         Self::parse(&stat, &status)
@@ -188,7 +188,7 @@ impl ThreadCounters {
     }
 
     /// `self − earlier`, per counter.
-    pub fn since(&self, earlier: &Self) -> Self {
+    pub(crate) fn since(&self, earlier: &Self) -> Self {
         Self {
             minor_faults: self.minor_faults.saturating_sub(earlier.minor_faults),
             major_faults: self.major_faults.saturating_sub(earlier.major_faults),
@@ -204,13 +204,13 @@ impl ThreadCounters {
 
 /// CPU time the hypervisor ran something else instead of this machine's CPUs, summed over
 /// CPUs, ms (`/proc/stat`, the `steal` column, in `USER_HZ` = 100 ticks/s), if reported.
-pub fn steal_ms() -> Option<f64> {
+pub(crate) fn steal_ms() -> Option<f64> {
     let stat = std::fs::read_to_string("/proc/stat").ok()?;
     parse_steal_ms(&stat)
 }
 
 /// [`steal_ms`] from the text of `/proc/stat`.
-pub fn parse_steal_ms(stat: &str) -> Option<f64> {
+pub(crate) fn parse_steal_ms(stat: &str) -> Option<f64> {
     let line = stat.lines().find(|l| l.starts_with("cpu "))?;
     let steal: u64 = line.split_whitespace().nth(8)?.parse().ok()?;
     // USER_HZ is 100 on every Linux architecture helirig builds for.

@@ -1,13 +1,13 @@
 //! CPU load beside the rig for `helirig bench --load N`: N processes that only compute, at
 //! normal priority (SCHED_OTHER), like `sh -c 'while :; do :; done'`. They are the helirig
-//! binary itself (`helirig busy`, hidden), stopped when the [`Load`] is dropped, and they exit
+//! binary itself (`helirig busy`, hidden), stopped when the `Load` is dropped, and they exit
 //! by themselves when their parent is gone.
 
 use std::process::{Child, Command, Stdio};
 
 /// Running busy processes.
 #[derive(Debug)]
-pub struct Load {
+pub(crate) struct Load {
     children: Vec<Child>,
 }
 
@@ -29,21 +29,6 @@ impl Load {
             load.children.push(child);
         }
         Ok(load)
-    }
-
-    /// How many run.
-    pub fn len(&self) -> usize {
-        self.children.len()
-    }
-
-    /// Whether none runs.
-    pub fn is_empty(&self) -> bool {
-        self.children.is_empty()
-    }
-
-    /// Their process ids.
-    pub fn pids(&self) -> Vec<u32> {
-        self.children.iter().map(Child::id).collect()
     }
 }
 
@@ -77,8 +62,7 @@ mod tests {
     #[test]
     fn zero_load_starts_nothing() {
         let l = Load::start(std::path::Path::new("/nonexistent"), 0).expect("nothing to start");
-        assert!(l.is_empty());
-        assert_eq!(l.len(), 0);
+        assert!(l.children.is_empty());
     }
 
     #[test]

@@ -21,13 +21,14 @@ mod sys;
 
 pub use kernel::{KernelInfo, ThreadCounters};
 pub use report::{ClockReport, ClockRun, RealtimeSummary};
-pub use settings::{Affinity, RealtimeSettings};
+pub use settings::Affinity;
+pub use settings::RealtimeSettings;
 
 use serde::{Deserialize, Serialize};
 
 /// Bytes of stack each loop thread touches before it runs, so that its first ticks take no
 /// page fault for stack (the loop's deepest path uses far less).
-pub const STACK_PREFAULT_BYTES: usize = 256 * 1024;
+pub(crate) const STACK_PREFAULT_BYTES: usize = 256 * 1024;
 
 /// A scheduling policy as the kernel reports it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -51,7 +52,7 @@ pub enum Policy {
 
 impl Policy {
     /// The policy of a Linux policy number (`/proc/PID/sched` prints the same number).
-    pub fn from_number(n: i32) -> Self {
+    pub(crate) fn from_number(n: i32) -> Self {
         match n {
             0 => Policy::Other,
             1 => Policy::Fifo,
@@ -101,19 +102,19 @@ pub struct Granted {
 
 impl Granted {
     /// Whether the loop thread runs SCHED_FIFO.
-    pub fn is_fifo(&self) -> bool {
+    pub(crate) fn is_fifo(&self) -> bool {
         self.policy == Policy::Fifo
     }
 }
 
 /// How to get real-time scheduling, for the one line printed when it was refused.
-pub const GRANT_HINT: &str = "grant it with `sudo setcap cap_sys_nice,cap_ipc_lock+ep \
+pub(crate) const GRANT_HINT: &str = "grant it with `sudo setcap cap_sys_nice,cap_ipc_lock+ep \
 $(command -v helirig)`, or an rtprio limit (`ulimit -r 99`; /etc/security/limits.conf: \
 `USER - rtprio 99` and `USER - memlock unlimited`), or in a container `--cap-add SYS_NICE \
 --ulimit rtprio=99 --ulimit memlock=-1`";
 
 /// The calling thread's CPU affinity.
-pub fn current_cpus() -> Vec<usize> {
+pub(crate) fn current_cpus() -> Vec<usize> {
     rustix::thread::sched_getaffinity(None).map_or_else(
         |_| Vec::new(),
         |set| {
@@ -173,7 +174,7 @@ fn prefault_stack() {
 /// Applies `req` to the calling thread (affinity, locked memory, pre-faulted stack, then
 /// SCHED_FIFO with reset-on-fork) and reports what the kernel granted. Nothing here fails the
 /// run: what is refused is in [`Granted::note`].
-pub fn enter(process: &str, req: &Request) -> Granted {
+pub(crate) fn enter(process: &str, req: &Request) -> Granted {
     let mut notes: Vec<String> = req.why_not.iter().cloned().collect();
     if let Some(cpus) = &req.cpus
         && let Err(e) = set_cpus(cpus)
@@ -208,7 +209,7 @@ pub fn enter(process: &str, req: &Request) -> Granted {
 
 /// Puts the calling thread back at SCHED_OTHER on `cpus` (the supervisor after its tick loop,
 /// so that what follows — reaping, writing the outputs — competes normally).
-pub fn leave(cpus: &[usize]) {
+pub(crate) fn leave(cpus: &[usize]) {
     // Best effort: a thread that was never raised is already there.
     let _ = sys::set_scheduler(sys::SCHED_OTHER, 0, false);
     if !cpus.is_empty() {
@@ -216,8 +217,9 @@ pub fn leave(cpus: &[usize]) {
     }
 }
 
-/// The calling thread's policy and priority, as the kernel reports it.
-pub fn current_policy() -> (Policy, i32) {
+/// The calling thread's policy and priority, as the kernel reports it (the tests' reading).
+#[cfg(test)]
+pub(crate) fn current_policy() -> (Policy, i32) {
     sys::scheduler().map_or((Policy::Unknown, 0), |(p, prio)| {
         (Policy::from_number(p), prio)
     })

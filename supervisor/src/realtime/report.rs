@@ -37,7 +37,7 @@ impl ClockRun {
     /// Raises the calling (clock) thread per `opts` and says so: one line on stderr when
     /// real-time scheduling was asked and not (fully) granted, and with the progress line on,
     /// what was granted and whether the kernel is PREEMPT_RT.
-    pub fn enter(opts: &RigOptions) -> Self {
+    pub(crate) fn enter(opts: &RigOptions) -> Self {
         let req = opts.realtime.supervisor_request(opts.lockstep);
         let requested = req.fifo_priority.is_some();
         let kernel = KernelInfo::read();
@@ -73,7 +73,7 @@ impl ClockRun {
     }
 
     /// Ends the tick loop: the thread goes back to SCHED_OTHER on the supervisor's CPUs.
-    pub fn leave(self, opts: &RigOptions) -> ClockReport {
+    pub(crate) fn leave(self, opts: &RigOptions) -> ClockReport {
         let tick_loop = ThreadCounters::of_this_thread().since(&self.before);
         let steal_ms = kernel::steal_ms()
             .zip(self.steal_before_ms)

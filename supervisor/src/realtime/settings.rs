@@ -59,7 +59,7 @@ fn default_priority() -> u8 {
 }
 
 /// Highest priority a helirig thread takes.
-pub const MAX_PRIORITY: u8 = 98;
+pub(crate) const MAX_PRIORITY: u8 = 98;
 
 impl Default for RealtimeSettings {
     fn default() -> Self {
@@ -142,7 +142,7 @@ impl RealtimeSettings {
     }
 
     /// The supervisor clock thread's request.
-    pub fn supervisor_request(&self, lockstep: bool) -> Request {
+    pub(crate) fn supervisor_request(&self, lockstep: bool) -> Request {
         let cpus = if lockstep {
             None
         } else {
@@ -154,7 +154,7 @@ impl RealtimeSettings {
     /// A node's request (`role`: `plant`, `estimator`, `controller`). `inherited` is the
     /// supervisor's affinity before its clock thread was pinned: a node started while the
     /// clock thread is pinned would inherit that pin, so it is told its CPUs explicitly.
-    pub fn node_request(&self, role: &str, inherited: &[usize], lockstep: bool) -> Request {
+    pub(crate) fn node_request(&self, role: &str, inherited: &[usize], lockstep: bool) -> Request {
         let own = match role {
             "plant" => &self.cpus.plant,
             "estimator" => &self.cpus.estimator,

@@ -18,7 +18,7 @@ const RESET_ON_FORK: i32 = libc::SCHED_RESET_ON_FORK;
 /// # Errors
 /// The OS error: `EPERM` without CAP_SYS_NICE or an `RLIMIT_RTPRIO` of at least `priority`,
 /// `EINVAL` for a priority outside the policy's range.
-pub fn set_scheduler(policy: i32, priority: i32, reset_on_fork: bool) -> io::Result<()> {
+pub(crate) fn set_scheduler(policy: i32, priority: i32, reset_on_fork: bool) -> io::Result<()> {
     let param = libc::sched_param {
         sched_priority: priority,
     };
@@ -38,7 +38,7 @@ pub fn set_scheduler(policy: i32, priority: i32, reset_on_fork: bool) -> io::Res
 ///
 /// # Errors
 /// The OS error (none is expected for the calling thread).
-pub fn scheduler() -> io::Result<(i32, i32)> {
+pub(crate) fn scheduler() -> io::Result<(i32, i32)> {
     // SAFETY: no pointer is passed; pid 0 names the calling thread.
     #[allow(unsafe_code)]
     let policy = unsafe { libc::sched_getscheduler(0) };

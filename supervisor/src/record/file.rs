@@ -3,7 +3,7 @@
 
 mod background;
 
-pub use background::BackgroundWriter;
+pub(crate) use background::BackgroundWriter;
 
 use crate::config::setup::RunConfig;
 use crate::record::TickRecord;
@@ -13,16 +13,16 @@ use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// First bytes of every recording.
-pub const MAGIC: [u8; 8] = *b"HELIRIG\0";
+pub(crate) const MAGIC: [u8; 8] = *b"HELIRIG\0";
 /// Version of this file format (independent of the wire version, which is stored too).
-pub const FORMAT_VERSION: u32 = 1;
+pub(crate) const FORMAT_VERSION: u32 = 1;
 
 /// The recording's header.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Header {
-    /// [`MAGIC`].
+    /// `MAGIC`.
     pub magic: [u8; 8],
-    /// [`FORMAT_VERSION`].
+    /// `FORMAT_VERSION`.
     pub format_version: u32,
     /// The wire version of the run's samples.
     pub wire_version: u32,
@@ -90,7 +90,7 @@ const CONFIG: bincode::config::Configuration = bincode::config::standard();
 
 /// Writes a recording as the run goes.
 #[derive(Debug)]
-pub struct Writer {
+pub(crate) struct Writer {
     path: PathBuf,
     out: BufWriter<File>,
 }
@@ -100,7 +100,7 @@ impl Writer {
     ///
     /// # Errors
     /// [`RecordingError`].
-    pub fn create(path: &Path, header: &Header) -> Result<Self, RecordingError> {
+    pub(crate) fn create(path: &Path, header: &Header) -> Result<Self, RecordingError> {
         let io = |source| RecordingError::Io {
             path: path.to_owned(),
             source,
@@ -135,7 +135,7 @@ impl Writer {
     ///
     /// # Errors
     /// [`RecordingError`].
-    pub fn finish(mut self) -> Result<(), RecordingError> {
+    pub(crate) fn finish(mut self) -> Result<(), RecordingError> {
         self.out.flush().map_err(|source| RecordingError::Io {
             path: self.path.clone(),
             source,
@@ -145,7 +145,7 @@ impl Writer {
 
 /// A recording opened for reading, one record at a time (constant memory for any length).
 #[derive(Debug)]
-pub struct Reader {
+pub(crate) struct Reader {
     path: PathBuf,
     input: BufReader<File>,
     read: u64,
@@ -221,7 +221,9 @@ impl Reader {
     ///
     /// # Errors
     /// [`RecordingError::Io`] if the file cannot be read at all.
-    pub fn next_record(&mut self) -> Result<Result<Option<TickRecord>, Cut>, RecordingError> {
+    pub(crate) fn next_record(
+        &mut self,
+    ) -> Result<Result<Option<TickRecord>, Cut>, RecordingError> {
         let at_end = self
             .input
             .fill_buf()
@@ -264,7 +266,7 @@ fn cut_reason(e: &bincode::error::DecodeError) -> String {
 }
 
 /// Reads a whole recording into memory (tests, short runs; `helirig replay` streams with
-/// [`Reader`]).
+/// `Reader`).
 ///
 /// # Errors
 /// [`RecordingError`] for I/O, a wrong magic or format version, or a damaged record.

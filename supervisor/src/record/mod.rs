@@ -6,7 +6,7 @@ pub mod file;
 use serde::{Deserialize, Serialize};
 
 /// Number of plant states recorded.
-pub const N_STATES: usize = plant::model::N_STATES;
+pub(crate) const N_STATES: usize = plant::model::N_STATES;
 
 /// One tick.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -2,14 +2,14 @@
 //! order. Record k needs Truth k+1, because that is where the plant reports what it applied at
 //! tick k (and whether it held); samples off the critical path (an estimate the active
 //! controller does not use) may arrive after it, so a record waits until it is complete, or
-//! until it is [`MAX_LAG`] ticks behind the newest truth (then it is emitted as incomplete).
+//! until it is `MAX_LAG` ticks behind the newest truth (then it is emitted as incomplete).
 
 use crate::record::{N_STATES, TickRecord};
 use std::collections::BTreeMap;
 use wire::{Command, Estimate, Measurement, Tick, Truth};
 
 /// Ticks a record may wait for a missing part before it is emitted incomplete.
-pub const MAX_LAG: u64 = 8;
+pub(crate) const MAX_LAG: u64 = 8;
 
 #[derive(Debug, Clone, Default)]
 struct Partial {
@@ -36,7 +36,7 @@ impl Partial {
 
 /// Collects samples by tick and emits finished records in tick order.
 #[derive(Debug, Default)]
-pub struct Assembler {
+pub(crate) struct Assembler {
     partial: BTreeMap<u64, Partial>,
     newest_truth: u64,
     newest_estimate: Option<u64>,
@@ -50,7 +50,7 @@ pub struct Assembler {
 /// One tick's loop latency split where the samples carry send stamps (`CLOCK_MONOTONIC`, one
 /// clock for every process of the machine); the three parts add up to the loop latency.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hops {
+pub(crate) struct Hops {
     /// Tick sent by the supervisor → Truth k sent by the plant: one hop (wake, receive) and the
     /// plant's step.
     pub tick_to_plant_us: f64,
@@ -84,7 +84,7 @@ impl Assembler {
     }
 
     /// An estimate.
-    pub fn on_estimate(&mut self, e: &Estimate) {
+    pub(crate) fn on_estimate(&mut self, e: &Estimate) {
         self.partial.entry(e.header.tick).or_default().estimate = Some(copy_state(e.x_hat()));
         self.newest_estimate = Some(
             self.newest_estimate
@@ -93,7 +93,7 @@ impl Assembler {
     }
 
     /// The newest tick with an estimate.
-    pub fn newest_estimate(&self) -> Option<u64> {
+    pub(crate) fn newest_estimate(&self) -> Option<u64> {
         self.newest_estimate
     }
 
@@ -118,7 +118,7 @@ impl Assembler {
     }
 
     /// The records now ready, in tick order.
-    pub fn take_ready(&mut self) -> Vec<TickRecord> {
+    pub(crate) fn take_ready(&mut self) -> Vec<TickRecord> {
         let mut out = Vec::new();
         while let Some(entry) = self.partial.first_entry() {
             let k = *entry.key();

@@ -5,11 +5,11 @@ use std::time::{Duration, Instant};
 
 /// How long before a deadline the clock stops sleeping and yields until it: an OS sleep
 /// overshoots by tens of µs, a short yield loop does not.
-pub const SPIN_LEAD: Duration = Duration::from_micros(200);
+pub(crate) const SPIN_LEAD: Duration = Duration::from_micros(200);
 
 /// Absolute-deadline clock.
 #[derive(Debug, Clone, Copy)]
-pub struct Clock {
+pub(crate) struct Clock {
     t0: Instant,
     ts: Duration,
 }
@@ -30,7 +30,7 @@ impl Clock {
 
     /// Sleeps until the deadline of tick k; returns how late the wake-up was, µs (0 if early
     /// never happens; negative values cannot occur).
-    pub fn wait_for(&self, k: u64) -> f64 {
+    pub(crate) fn wait_for(&self, k: u64) -> f64 {
         let deadline = self.deadline(k);
         let now = Instant::now();
         if deadline > now + SPIN_LEAD {

@@ -28,7 +28,7 @@ pub enum Launch {
 
 impl Launch {
     /// The name shown in summaries and events (`lqi`, …, `external`).
-    pub fn label(&self) -> String {
+    pub(crate) fn label(&self) -> String {
         match self {
             Launch::Builtin(k) => k.name().to_owned(),
             Launch::External(_) => "external".to_owned(),
@@ -39,11 +39,11 @@ impl Launch {
 
 /// Environment variable set to `1` for an external controller that takes over a running loop
 /// with bumpless transfer on (a swap or a restart): it should start from the applied input.
-pub const BUMPLESS_ENV: &str = "HELIRIG_BUMPLESS";
+pub(crate) const BUMPLESS_ENV: &str = "HELIRIG_BUMPLESS";
 
 /// The controller whose id the ticks name as active.
 #[derive(Debug)]
-pub struct ActiveController {
+pub(crate) struct ActiveController {
     /// Wire id.
     pub id: u32,
     /// How it is started (a restart starts it the same way, with the same id).
@@ -56,7 +56,7 @@ pub struct ActiveController {
 
 /// The processes of a flight.
 #[derive(Debug)]
-pub struct Crew {
+pub(crate) struct Crew {
     /// The plant.
     pub plant: Option<NodeProcess>,
     /// The estimator (`None` while dead).
@@ -71,7 +71,12 @@ pub struct Crew {
 }
 
 /// The node arguments every `helirig node` process gets (`role`: plant, estimator, controller).
-pub fn node_args(role: &str, opts: &RigOptions, config_json: &str, spin: Duration) -> Vec<String> {
+pub(crate) fn node_args(
+    role: &str,
+    opts: &RigOptions,
+    config_json: &str,
+    spin: Duration,
+) -> Vec<String> {
     let realtime = opts
         .realtime
         .node_request(role, &opts.inherited_cpus, opts.lockstep);
@@ -94,7 +99,7 @@ pub fn node_args(role: &str, opts: &RigOptions, config_json: &str, spin: Duratio
 ///
 /// # Errors
 /// [`RigError::Spawn`].
-pub fn spawn_controller(
+pub(crate) fn spawn_controller(
     launch: &Launch,
     id: u32,
     bumpless: bool,
@@ -211,19 +216,19 @@ impl Crew {
     }
 
     /// A fresh controller id.
-    pub fn new_id(&mut self) -> u32 {
+    pub(crate) fn new_id(&mut self) -> u32 {
         let id = self.next_id;
         self.next_id += 1;
         id
     }
 
     /// The second legitimate controller id for the next tick: a retiring controller's.
-    pub fn retiring_id(&self) -> u32 {
+    pub(crate) fn retiring_id(&self) -> u32 {
         self.retiring.first().map_or(0, |(id, _)| *id)
     }
 
     /// Reaps retiring controllers that have exited.
-    pub fn reap_retired(&mut self) {
+    pub(crate) fn reap_retired(&mut self) {
         let mut i = 0;
         while i < self.retiring.len() {
             if self.retiring[i].1.exited().is_some() {
@@ -247,14 +252,14 @@ impl Crew {
     }
 
     /// Whether a running process of the loop (plant, estimator, active controller) has exited.
-    pub fn any_exited(&mut self) -> bool {
+    pub(crate) fn any_exited(&mut self) -> bool {
         // Every process is asked (`exited` reaps), not only up to the first dead one.
         self.loop_processes()
             .fold(false, |dead, p| p.exited().is_some() | dead)
     }
 
     /// Stops and reaps every process left.
-    pub fn finish(mut self) -> Vec<NodeExit> {
+    pub(crate) fn finish(mut self) -> Vec<NodeExit> {
         let mut rest: Vec<NodeProcess> = Vec::new();
         rest.extend(self.plant.take());
         rest.extend(self.estimator.take());

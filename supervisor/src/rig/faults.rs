@@ -11,7 +11,7 @@ use wire::{
 };
 
 /// The fault flags of tick `k`.
-pub fn tick_flags(faults: &[FaultEntry], k: u64, ts_s: f64) -> u32 {
+pub(crate) fn tick_flags(faults: &[FaultEntry], k: u64, ts_s: f64) -> u32 {
     let mut flags = 0;
     for f in faults.iter().filter(|f| f.covers(k, ts_s)) {
         match f.kind {

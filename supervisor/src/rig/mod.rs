@@ -29,19 +29,19 @@ use wire::ports;
 use wiring::SupervisorPorts;
 
 /// How long the nodes have to open their ports (debug builds start slowly).
-pub const READY_TIMEOUT: Duration = Duration::from_secs(30);
+pub(crate) const READY_TIMEOUT: Duration = Duration::from_secs(30);
 /// In lockstep, how long the supervisor waits for a tick's command to be applied before it
 /// sends the next tick anyway (the plant then holds: a recorded miss).
-pub const LOCKSTEP_TICK_TIMEOUT: Duration = Duration::from_secs(2);
+pub(crate) const LOCKSTEP_TICK_TIMEOUT: Duration = Duration::from_secs(2);
 /// How long a node has to exit after the stop order before it is killed.
-pub const EXIT_GRACE: Duration = Duration::from_secs(3);
+pub(crate) const EXIT_GRACE: Duration = Duration::from_secs(3);
 /// Spin before blocking in lockstep (see `wire::wake`).
-pub const LOCKSTEP_SPIN: Duration = Duration::from_micros(200);
+pub(crate) const LOCKSTEP_SPIN: Duration = Duration::from_micros(200);
 /// Spin before blocking in real time, for the plant only: after it has published a tick's
 /// measurement it expects the command within a few hundred µs, so it polls (yielding) that
 /// long before it sleeps. The other nodes block at once: more spinners than cores made the
 /// loop slower in measurements on the 2-core development machine.
-pub const REAL_TIME_PLANT_SPIN: Duration = Duration::from_micros(400);
+pub(crate) const REAL_TIME_PLANT_SPIN: Duration = Duration::from_micros(400);
 
 /// How to fly.
 #[derive(Debug, Clone)]
@@ -61,7 +61,7 @@ pub struct RigOptions {
     /// Real-time scheduling of the clock thread and the nodes (real-time runs only).
     pub realtime: crate::realtime::RealtimeSettings,
     /// The CPUs the supervisor may run on before its clock thread is pinned: what a node
-    /// without its own CPU list gets (see [`crate::realtime::RealtimeSettings::node_request`]).
+    /// without its own CPU list gets (see `crate::realtime::RealtimeSettings::node_request`).
     pub inherited_cpus: Vec<usize>,
 }
 
@@ -111,7 +111,7 @@ pub struct RigOutcome {
     pub node_exits: Vec<NodeExit>,
     /// Records with a part missing.
     pub incomplete: u64,
-    /// Lockstep ticks whose command was not applied within [`LOCKSTEP_TICK_TIMEOUT`].
+    /// Lockstep ticks whose command was not applied within `LOCKSTEP_TICK_TIMEOUT`.
     pub lockstep_timeouts: u64,
     /// Wall-clock time from tick 0 to the stop order, s.
     pub wall_time_s: f64,

@@ -32,7 +32,7 @@ pub struct NodeExit {
 /// Starts `exe` with `args` as node `name`, with the run token in its environment
 /// ([`wire::TOKEN_ENV`], never on the command line). Its stdout (one JSON line of counters at exit) is
 /// piped to the supervisor; its stderr is forwarded line by line to the terminal, and the last
-/// line is kept so that a failure can be quoted ([`NodeProcess::last_error`]).
+/// line is kept so that a failure can be quoted (`NodeProcess::last_error`).
 ///
 /// # Errors
 /// The spawn error.
@@ -49,7 +49,7 @@ pub fn spawn(
 ///
 /// # Errors
 /// The spawn error.
-pub fn spawn_with_env(
+pub(crate) fn spawn_with_env(
     exe: &Path,
     name: &str,
     args: &[String],
@@ -93,25 +93,25 @@ impl NodeProcess {
     }
 
     /// The last line the process wrote on stderr, if any (its error message when it failed).
-    pub fn last_error(&self) -> Option<String> {
+    pub(crate) fn last_error(&self) -> Option<String> {
         let l = self.last_stderr.lock().ok()?.clone();
         (!l.is_empty()).then_some(l)
     }
 
     /// Sends SIGKILL (fault injection) and waits for the process to be gone; its status is
-    /// then what [`NodeProcess::exited`] returns.
+    /// then what `NodeProcess::exited` returns.
     pub fn kill(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
 
     /// Its exit status if it has exited (reaping it), without blocking.
-    pub fn exited(&mut self) -> Option<ExitStatus> {
+    pub(crate) fn exited(&mut self) -> Option<ExitStatus> {
         self.child.try_wait().ok().flatten()
     }
 
     /// Waits up to `grace` for the node to exit by itself, kills it otherwise, and reaps it.
-    pub fn reap(mut self, grace: Duration) -> NodeExit {
+    pub(crate) fn reap(mut self, grace: Duration) -> NodeExit {
         let deadline = Instant::now() + grace;
         let mut status = None;
         while Instant::now() < deadline {

@@ -54,7 +54,7 @@ pub struct Metrics {
 
 /// Time after which the largest position error is taken, s: the first seconds are the start-up
 /// transient of the estimator and the loops, not tracking.
-pub const POSITION_MAX_AFTER_S: f64 = 10.0;
+pub(crate) const POSITION_MAX_AFTER_S: f64 = 10.0;
 
 /// How far the vehicle is from the target: horizontal (north-east) and vertical (down) parts of
 /// `position_world_ft − target_world_ft`, ft.
@@ -62,7 +62,7 @@ pub const POSITION_MAX_AFTER_S: f64 = 10.0;
 pub struct PositionError {
     /// RMS of the horizontal distance over the whole run.
     pub rms_horizontal: f64,
-    /// Largest horizontal distance after the first [`POSITION_MAX_AFTER_S`] s (over the whole
+    /// Largest horizontal distance after the first `POSITION_MAX_AFTER_S` s (over the whole
     /// run if it is shorter).
     pub max_horizontal: f64,
     /// Horizontal distance at the last tick.
@@ -221,7 +221,7 @@ pub struct RunSummary {
 }
 
 /// The summary of a flown run.
-pub fn summarize(
+pub(crate) fn summarize(
     config: &crate::config::setup::RunConfig,
     lockstep: bool,
     run_id: &str,

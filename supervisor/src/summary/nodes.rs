@@ -58,7 +58,7 @@ pub struct NodeSummary {
 }
 
 /// Each node's report with how it ended, for [`super::RunSummary::nodes`].
-pub fn node_summaries(exits: &[NodeExit]) -> Vec<NodeSummary> {
+pub(crate) fn node_summaries(exits: &[NodeExit]) -> Vec<NodeSummary> {
     exits
         .iter()
         .map(|e| NodeSummary {
@@ -73,7 +73,7 @@ pub fn node_summaries(exits: &[NodeExit]) -> Vec<NodeSummary> {
 }
 
 /// Sums the samples the nodes refused.
-pub fn rejected_total(exits: &[NodeExit]) -> u64 {
+pub(crate) fn rejected_total(exits: &[NodeExit]) -> u64 {
     exits
         .iter()
         .filter_map(|e| e.report.as_ref()?.rejected)

@@ -44,7 +44,7 @@ impl Progress {
     }
 
     /// Called once per tick, with the newest record and the held ticks so far.
-    pub fn update(&mut self, tick: u64, latest: Option<&TickRecord>, held: u64) {
+    pub(crate) fn update(&mut self, tick: u64, latest: Option<&TickRecord>, held: u64) {
         if !self.enabled || self.last.elapsed() < self.every {
             return;
         }
@@ -69,7 +69,7 @@ impl Progress {
     }
 
     /// Ends the line.
-    pub fn finish(&mut self) {
+    pub(crate) fn finish(&mut self) {
         if self.enabled && self.terminal {
             let _ = writeln!(std::io::stderr());
         }

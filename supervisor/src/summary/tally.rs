@@ -64,7 +64,7 @@ impl LogHistogram {
     }
 
     /// The nearest-rank `p` percentile (0 < p ≤ 1), within the error bound of the type doc.
-    pub fn percentile(&self, p: f64) -> f64 {
+    pub(crate) fn percentile(&self, p: f64) -> f64 {
         if self.n == 0 {
             return 0.0;
         }
@@ -84,7 +84,7 @@ impl LogHistogram {
     }
 
     /// p50, p99 and the maximum (all zero when empty).
-    pub fn percentiles(&self) -> Percentiles {
+    pub(crate) fn percentiles(&self) -> Percentiles {
         if self.n == 0 {
             return Percentiles::default();
         }
@@ -224,14 +224,14 @@ impl TimingStats {
     }
 
     /// Takes in one tick's latency split at its hops.
-    pub fn push_hops(&mut self, h: &crate::rig::assembler::Hops) {
+    pub(crate) fn push_hops(&mut self, h: &crate::rig::assembler::Hops) {
         self.tick_to_plant_us.record(h.tick_to_plant_us);
         self.plant_to_command_us.record(h.plant_to_command_us);
         self.command_to_plant_us.record(h.command_to_plant_us);
     }
 
     /// The hop split as percentiles.
-    pub fn hop_latency(&self) -> crate::summary::HopLatency {
+    pub(crate) fn hop_latency(&self) -> crate::summary::HopLatency {
         crate::summary::HopLatency {
             tick_to_plant: self.tick_to_plant_us.percentiles(),
             plant_to_command: self.plant_to_command_us.percentiles(),

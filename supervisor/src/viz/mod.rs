@@ -12,7 +12,8 @@ mod style;
 mod writer;
 
 pub use replay::replay;
-pub use sink::{Sink, VIEWER_INSTALL_HINT};
+pub use sink::Sink;
+pub(crate) use sink::VIEWER_INSTALL_HINT;
 
 use crate::record::TickRecord;
 use std::path::PathBuf;
@@ -20,13 +21,13 @@ use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::thread::JoinHandle;
 
 /// Ticks the queue holds before samples are dropped (82 s at 100 Hz, about 4 MB).
-pub const QUEUE_TICKS: usize = 8192;
+pub(crate) const QUEUE_TICKS: usize = 8192;
 
 /// The exact Rerun version this build speaks; the viewer must match.
-pub const RERUN_VERSION: &str = "0.36.3";
+pub(crate) const RERUN_VERSION: &str = "0.36.3";
 
 /// The git revision helirig was built from (`git rev-parse --short HEAD`), or "unknown".
-pub const GIT_REVISION: &str = match option_env!("HELIRIG_GIT_REVISION") {
+pub(crate) const GIT_REVISION: &str = match option_env!("HELIRIG_GIT_REVISION") {
     Some(r) => r,
     None => "unknown",
 };
@@ -139,7 +140,7 @@ enum Msg {
 /// A live stream to Rerun. Create with [`Viz::start`], feed with [`Viz::record`], end with
 /// [`Viz::finish`].
 #[derive(Debug)]
-pub struct Viz {
+pub(crate) struct Viz {
     tx: Option<SyncSender<Msg>>,
     thread: Option<JoinHandle<Result<VizReport, VizError>>>,
     dropped: u64,
@@ -148,7 +149,7 @@ pub struct Viz {
 /// Niceness of the logging thread and of the threads Rerun starts from it (Linux: per thread;
 /// raising it needs no privilege). A viewer started by `--spawn` inherits it too, which keeps
 /// its rendering from competing with a real-time run on a small machine.
-pub const LOGGING_NICE: i32 = 10;
+pub(crate) const LOGGING_NICE: i32 = 10;
 
 fn lower_priority() {
     // Best effort: if the OS refuses, the recording is the same, only the loop has less room.
@@ -215,7 +216,7 @@ impl Viz {
     }
 
     /// Hands one tick to the logging thread, waiting for room (for replays, not for the loop).
-    pub fn record_blocking(&mut self, record: &TickRecord) {
+    pub(crate) fn record_blocking(&mut self, record: &TickRecord) {
         if let Some(tx) = &self.tx
             && tx.send(Msg::Tick(record.clone())).is_err()
         {
@@ -233,11 +234,6 @@ impl Viz {
         });
     }
 
-    /// Samples dropped so far.
-    pub fn dropped(&self) -> u64 {
-        self.dropped
-    }
-
     fn offer(&mut self, msg: Msg) {
         if let Some(tx) = &self.tx {
             match tx.try_send(msg) {
@@ -251,7 +247,7 @@ impl Viz {
     ///
     /// # Errors
     /// [`VizError`] if a file sink cannot be flushed or the thread died.
-    pub fn finish(mut self) -> Result<VizReport, VizError> {
+    pub(crate) fn finish(mut self) -> Result<VizReport, VizError> {
         self.stop()
     }
 

@@ -7,11 +7,11 @@ pub const SIM_TIME: &str = "sim_time";
 pub const TICK: &str = "tick";
 
 /// The 3-D world (north, east, down, ft).
-pub const WORLD: &str = "world";
+pub(crate) const WORLD: &str = "world";
 /// The target path: the trajectory's positions so far.
 pub const REFERENCE_PATH: &str = "world/reference/path";
 /// The current target point of the trajectory.
-pub const TARGET: &str = "world/target";
+pub(crate) const TARGET: &str = "world/target";
 /// The flown path.
 pub const VEHICLE_PATH: &str = "world/vehicle/path";
 /// The vehicle's current position.
@@ -20,23 +20,23 @@ pub const VEHICLE: &str = "world/vehicle";
 pub const EVENTS: &str = "events";
 
 /// Velocity axes, in [`crate::record::TickRecord`] order.
-pub const AXES: [&str; 3] = ["u", "v", "w"];
+pub(crate) const AXES: [&str; 3] = ["u", "v", "w"];
 /// What is plotted per velocity axis.
-pub const VELOCITY_SERIES: [&str; 4] = ["reference", "true", "measured", "estimate"];
+pub(crate) const VELOCITY_SERIES: [&str; 4] = ["reference", "true", "measured", "estimate"];
 /// Inputs, in the order of the plant's input vector.
-pub const INPUTS: [&str; 4] = ["lat", "lon", "ped", "col"];
+pub(crate) const INPUTS: [&str; 4] = ["lat", "lon", "ped", "col"];
 /// Position-error axes (vehicle − target, ft), world frame.
-pub const POSITION_AXES: [&str; 3] = ["north", "east", "down"];
+pub(crate) const POSITION_AXES: [&str; 3] = ["north", "east", "down"];
 /// The heading ψ, degrees.
-pub const HEADING: &str = "attitude/psi_deg";
+pub(crate) const HEADING: &str = "attitude/psi_deg";
 /// Timing series.
-pub const TIMING: [&str; 3] = ["loop_latency_us", "tick_jitter_us", "deadline_misses"];
+pub(crate) const TIMING: [&str; 3] = ["loop_latency_us", "tick_jitter_us", "deadline_misses"];
 
 /// The input limit drawn beside each input, degrees.
-pub const INPUT_LIMIT_DEG: f64 = 30.0;
+pub(crate) const INPUT_LIMIT_DEG: f64 = 30.0;
 
 /// The root of the comparison recording's per-design subtrees (`helirig compare --save`).
-pub const DESIGNS: &str = "designs";
+pub(crate) const DESIGNS: &str = "designs";
 
 /// `designs/{kind}/{stage}/{rest}`: one design's flight of one stage in the comparison
 /// recording (`rest` e.g. `velocity/u`, `control/lon`, `path`).
@@ -61,17 +61,17 @@ pub fn control(input: &str) -> String {
 }
 
 /// `control/{input}/limit_hi` or `…/limit_lo`: the ±30° limit as a constant series.
-pub fn control_limit(input: &str, hi: bool) -> String {
+pub(crate) fn control_limit(input: &str, hi: bool) -> String {
     format!("control/{input}/limit_{}", if hi { "hi" } else { "lo" })
 }
 
 /// `estimator/error/{axis}`: estimate − true, ft/s.
-pub fn estimator_error(axis: &str) -> String {
+pub(crate) fn estimator_error(axis: &str) -> String {
     format!("estimator/error/{axis}")
 }
 
 /// `position/error/{axis}`: vehicle − target position, ft.
-pub fn position_error(axis: &str) -> String {
+pub(crate) fn position_error(axis: &str) -> String {
     format!("position/error/{axis}")
 }
 

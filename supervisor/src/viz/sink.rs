@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// How to get the viewer that matches this build.
-pub const VIEWER_INSTALL_HINT: &str = "pip install rerun-sdk==0.36.3";
+pub(crate) const VIEWER_INSTALL_HINT: &str = "pip install rerun-sdk==0.36.3";
 
 /// How long the default sink waits to find a viewer on loopback.
 const PROBE_TIMEOUT: Duration = Duration::from_millis(100);
@@ -50,7 +50,7 @@ impl Opened {
 }
 
 /// The URL for `--connect ADDR`.
-pub fn connect_url(addr: &str) -> String {
+pub(crate) fn connect_url(addr: &str) -> String {
     if addr.contains("://") {
         addr.to_owned()
     } else {
@@ -87,7 +87,7 @@ fn is_executable(_: &Path) -> bool {
 }
 
 /// `runs/<scenario>-<UTC yyyymmdd-hhmmss>.rrd`, the scenario reduced to a file-name stem.
-pub fn default_file(scenario: &str) -> PathBuf {
+pub(crate) fn default_file(scenario: &str) -> PathBuf {
     let stem = Path::new(scenario)
         .file_stem()
         .and_then(|s| s.to_str())

@@ -12,11 +12,11 @@ use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::thread::JoinHandle;
 
 /// Records the queue holds (82 s at 100 Hz, about 4 MB).
-pub const QUEUE_RECORDS: usize = 8192;
+pub(crate) const QUEUE_RECORDS: usize = 8192;
 
 /// A recording written by its own thread.
 #[derive(Debug)]
-pub struct BackgroundWriter {
+pub(crate) struct BackgroundWriter {
     tx: Option<SyncSender<TickRecord>>,
     thread: Option<JoinHandle<Result<(), RecordingError>>>,
     /// Times the loop found the queue full and waited.
@@ -35,7 +35,7 @@ impl BackgroundWriter {
     ///
     /// # Errors
     /// [`RecordingError`] if the file cannot be created.
-    pub fn create(path: &Path, header: &Header) -> Result<Self, RecordingError> {
+    pub(crate) fn create(path: &Path, header: &Header) -> Result<Self, RecordingError> {
         let w = Writer::create(path, header)?;
         let (tx, rx) = sync_channel::<TickRecord>(QUEUE_RECORDS);
         let thread = std::thread::Builder::new()
@@ -73,7 +73,7 @@ impl BackgroundWriter {
     ///
     /// # Errors
     /// The writer's [`RecordingError`].
-    pub fn finish(mut self) -> Result<(), RecordingError> {
+    pub(crate) fn finish(mut self) -> Result<(), RecordingError> {
         drop(self.tx.take());
         match self.thread.take().map(JoinHandle::join) {
             Some(Ok(result)) => result,

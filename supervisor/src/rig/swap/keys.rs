@@ -19,7 +19,7 @@ use std::sync::mpsc::{self, Receiver};
 
 /// What a key asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum KeyAction {
+pub(crate) enum KeyAction {
     /// Swap to this design.
     Swap(Kind),
     /// Swap to the i-th declared controller (keys `6`–`9`: i = 0–3, alphabetical order).
@@ -31,7 +31,7 @@ pub enum KeyAction {
 }
 
 /// The action of one input byte, if it has one.
-pub fn action(byte: u8) -> Option<KeyAction> {
+pub(crate) fn action(byte: u8) -> Option<KeyAction> {
     match byte {
         b'1'..=b'5' => Some(KeyAction::Swap(Kind::ALL[usize::from(byte - b'1')])),
         b'6'..=b'9' => Some(KeyAction::Named(usize::from(byte - b'6'))),
@@ -41,7 +41,7 @@ pub fn action(byte: u8) -> Option<KeyAction> {
     }
 }
 
-/// The name a `6`–`9` key swaps to (index `i` of [`KeyAction::Named`]), if declared.
+/// The name a `6`–`9` key swaps to (index `i` of `KeyAction::Named`), if declared.
 pub fn named(declared: &BTreeMap<String, NamedController>, i: usize) -> Option<&str> {
     declared.keys().nth(i).map(String::as_str)
 }
@@ -69,7 +69,7 @@ pub struct Keys {
 impl Keys {
     /// Reads the process's stdin: single keys on a foreground terminal, bytes from anything
     /// else; `None` when stdin belongs to a foreground job this process is not (no keys then).
-    pub fn from_stdin() -> Option<Keys> {
+    pub(crate) fn from_stdin() -> Option<Keys> {
         let stdin = std::io::stdin();
         let terminal = if termios::isatty(&stdin) {
             if !in_foreground() {
@@ -85,7 +85,7 @@ impl Keys {
     }
 
     /// Reads `source` on a thread until it ends.
-    pub fn from_reader(mut source: impl Read + Send + 'static) -> Keys {
+    pub(crate) fn from_reader(mut source: impl Read + Send + 'static) -> Keys {
         let (tx, rx) = mpsc::channel();
         // The thread is not joined: it may sit in a blocking read when the run ends, and it
         // ends with the process (or at the source's end of file).
@@ -109,12 +109,12 @@ impl Keys {
     }
 
     /// Whether single key presses are read from a terminal (the help is worth printing then).
-    pub fn on_terminal(&self) -> bool {
+    pub(crate) fn on_terminal(&self) -> bool {
         self.terminal.is_some()
     }
 
     /// The keys pressed since the last call.
-    pub fn pressed(&self) -> Vec<KeyAction> {
+    pub(crate) fn pressed(&self) -> Vec<KeyAction> {
         self.rx.try_iter().collect()
     }
 }

@@ -1,11 +1,11 @@
 //! Live controller swap: the new controller is designed (on a thread, so a real-time clock
 //! never stalls), started with bumpless tracking, runs in shadow, and becomes active only after
-//! its commands have been **consistent** for [`CONSISTENT_TICKS`] consecutive ticks:
+//! its commands have been **consistent** for `CONSISTENT_TICKS` consecutive ticks:
 //! a command for that very tick, finite, within the ±30° input limit, and on time (in real
 //! time: before the next tick is sent; in lockstep the supervisor waits for it). The flip
 //! changes `Tick::active_controller_id` from one tick to the next, so no tick is lost; the old
 //! controller gets a Control Stop and is reaped. A swap that does not get there — design error,
-//! process exit, no consistent output within [`SWAP_TIMEOUT_TICKS`] — leaves the old controller
+//! process exit, no consistent output within `SWAP_TIMEOUT_TICKS` — leaves the old controller
 //! active and is reported with the reason.
 
 pub mod keys;
@@ -19,11 +19,11 @@ use std::thread::JoinHandle;
 use wire::Command;
 
 /// Consecutive consistent shadow commands required before the flip.
-pub const CONSISTENT_TICKS: u32 = 10;
+pub(crate) const CONSISTENT_TICKS: u32 = 10;
 
 /// Ticks a swap may take from its start to the flip (real time: includes the process start;
 /// lockstep waits for the process start without ticking).
-pub const SWAP_TIMEOUT_TICKS: u64 = 500;
+pub(crate) const SWAP_TIMEOUT_TICKS: u64 = 500;
 
 /// Where a swap came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,7 +49,7 @@ impl Origin {
 
 /// A swap waiting to start.
 #[derive(Debug, Clone)]
-pub struct SwapOrder {
+pub(crate) struct SwapOrder {
     /// Requested kind or declared name, as given (checked when the swap starts).
     pub to: String,
     /// A program's command line instead (`helirig swap --to-command`).
@@ -95,7 +95,7 @@ pub struct Swap {
 
 impl Swap {
     /// Whether the shadow controller is up (the supervisor expects its command every tick).
-    pub fn in_shadow(&self) -> bool {
+    pub(crate) fn in_shadow(&self) -> bool {
         matches!(self.phase, Phase::Shadow(_))
     }
 
@@ -111,12 +111,12 @@ impl Swap {
     }
 
     /// Whether the shadow has been consistent long enough to take over.
-    pub fn ready_to_flip(&self) -> bool {
+    pub(crate) fn ready_to_flip(&self) -> bool {
         matches!(self.phase, Phase::Shadow(n) if n >= CONSISTENT_TICKS)
     }
 
     /// Whether the swap has run out of ticks at tick `k`.
-    pub fn timed_out(&self, k: u64) -> bool {
+    pub(crate) fn timed_out(&self, k: u64) -> bool {
         k > self.started + SWAP_TIMEOUT_TICKS
     }
 }
@@ -129,7 +129,7 @@ pub fn consistent(c: &Command, k: u64) -> bool {
 
 /// The largest change of the applied input across tick `flip` (|u[flip] − u[flip−1]|, max over
 /// the four inputs), from the records, rad.
-pub fn jump_at(records: &[crate::record::TickRecord], flip: u64) -> Option<f64> {
+pub(crate) fn jump_at(records: &[crate::record::TickRecord], flip: u64) -> Option<f64> {
     let prev = records.iter().find(|r| r.tick + 1 == flip)?;
     let at = records.iter().find(|r| r.tick == flip)?;
     Some(

@@ -20,7 +20,7 @@ fn err(what: &str, e: impl core::fmt::Debug) -> WireError {
 }
 
 /// The supervisor's swap server.
-pub struct SwapServer {
+pub(crate) struct SwapServer {
     server: Server<Transport, SwapRequest, (), SwapResponse, ()>,
     pending: Vec<Pending>,
 }
