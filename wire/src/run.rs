@@ -140,10 +140,15 @@ impl RunDomain {
     /// Counts the nodes of this run that are alive, dead (stale), in creation or inaccessible,
     /// and the orphaned node directories (see `wire/src/orphans`).
     pub fn node_census(&self) -> Result<NodeCensus, WireError> {
-        let config = self.iceoryx2_config()?;
+        Ok(self.survey(&self.iceoryx2_config()?)?.0)
+    }
+
+    /// The census, and the orphaned node directories it counted (their ids): one listing of
+    /// iceoryx2's nodes, then the node directories that listing did not show.
+    fn survey(&self, config: &Config) -> Result<(NodeCensus, Vec<String>), WireError> {
         let mut census = NodeCensus::default();
         let mut listed = BTreeSet::new();
-        Node::<Transport>::list(&config, |state| {
+        Node::<Transport>::list(config, |state| {
             listed.insert(state.node_id().value());
             match state {
                 NodeState::Alive(_) => census.alive += 1,
@@ -152,39 +157,35 @@ impl RunDomain {
             }
             CallbackProgression::Continue
         })
-        .map_err(|e| WireError::Housekeeping {
-            reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
-        })?;
-        for node in orphans::unlisted(&config, &listed) {
+        .map_err(|e| self.listing_failed(e))?;
+        let mut orphaned = Vec::new();
+        for node in orphans::unlisted(config, &listed) {
             if node.in_creation() {
                 census.other += 1;
             } else {
-                census.orphaned += 1;
+                orphaned.push(node.node_id);
             }
         }
-        Ok(census)
+        census.orphaned = orphaned.len();
+        Ok((census, orphaned))
+    }
+
+    /// The error of a failed node listing of this run.
+    fn listing_failed(&self, e: impl core::fmt::Debug) -> WireError {
+        WireError::Housekeeping {
+            reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
+        }
     }
 
     /// Removes the node directories of this run whose process died before iceoryx2 created
     /// their monitor (see `wire/src/orphans`); returns how many.
     fn remove_orphans(&self) -> Result<usize, WireError> {
         let config = self.iceoryx2_config()?;
-        let mut listed = BTreeSet::new();
-        Node::<Transport>::list(&config, |state| {
-            listed.insert(state.node_id().value());
-            CallbackProgression::Continue
-        })
-        .map_err(|e| WireError::Housekeeping {
-            reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
-        })?;
-        let mut removed = 0;
-        for node in orphans::unlisted(&config, &listed) {
-            if !node.in_creation() {
-                orphans::remove(&config, &node.node_id)?;
-                removed += 1;
-            }
+        let (_, orphaned) = self.survey(&config)?;
+        for node_id in &orphaned {
+            orphans::remove(&config, node_id)?;
         }
-        Ok(removed)
+        Ok(orphaned.len())
     }
 
     /// Removes the stale resources of every dead node of this run (iceoryx2 dead-node cleanup).
@@ -216,9 +217,7 @@ impl RunDomain {
             }
             CallbackProgression::Continue
         })
-        .map_err(|e| WireError::Housekeeping {
-            reason: format!("listing nodes of run {} failed: {e:?}", self.run_id),
-        })?;
+        .map_err(|e| self.listing_failed(e))?;
         for node_id in without_details {
             match orphans::remove_dead_without_details(&config, &node_id) {
                 Ok(true) => removed += 1,
