@@ -40,6 +40,10 @@ pub(crate) struct BenchArgs {
     /// Repetitions of each design (the median is reported).
     #[arg(long, value_name = "N", default_value_t = 5)]
     design_repeats: usize,
+    /// Also fly each real-time run with the controller behind `helirig bridge` over a
+    /// loopback Zenoh link, beside the local one (needs the `zenoh` feature).
+    #[arg(long)]
+    remote: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -60,7 +64,11 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<()> {
             SchedulingArg::Rt => Scheduling::Rt,
             SchedulingArg::Other => Scheduling::Other,
         },
+        remote: args.remote,
     };
+    if args.remote {
+        crate::bridge_cmd::check_remote(Some("tcp/127.0.0.1:7447"))?;
+    }
     let report = supervisor::commands::bench::bench(&base, plan)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);

@@ -39,6 +39,9 @@ pub(crate) enum Command {
     Bench(bench_cmd::BenchArgs),
     /// Remove what dead runs left in iceoryx2 (through its API) and list it, and the runs alive.
     Clean,
+    /// Relay a node to another host over Zenoh: `--remote --listen ENDPOINT` runs on that host
+    /// (build with `--features zenoh`).
+    Bridge(crate::bridge_cmd::BridgeArgs),
     /// Internal: one node process of a running rig (started by `helirig run`).
     #[command(hide = true)]
     Node(NodeArgs),

@@ -2,9 +2,11 @@
 
 use anyhow::Result;
 use clap::Parser;
+use std::io::Write as _;
 use std::process::ExitCode;
 
 mod bench_cmd;
+mod bridge_cmd;
 mod cli;
 mod compare_cmd;
 mod layout_cmd;
@@ -28,6 +30,9 @@ fn main() -> ExitCode {
         Err(err) => {
             if err.is::<Interrupted>() {
                 return ExitCode::from(EXIT_INTERRUPTED);
+            }
+            if let Some(bridge_cmd::ExitWith(code)) = err.downcast_ref() {
+                return ExitCode::from(u8::try_from(*code).unwrap_or(1));
             }
             eprintln!("error: {err:#}");
             // A bad file or flag is the user's to fix: exit 2, as clap does for bad flags.
@@ -92,6 +97,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Bench(args) => bench_cmd::bench(&args),
         Command::Clean => clean(),
         Command::Node(args) => node(&args),
+        Command::Bridge(args) => bridge_cmd::bridge(&args),
         Command::WireLayout => layout_cmd::print(),
         Command::Busy => {
             supervisor::realtime::load::burn();
@@ -212,7 +218,9 @@ fn node(args: &NodeArgs) -> Result<()> {
         spin,
         &realtime,
     )?;
-    println!("{counters}");
+    // Nobody reads the report of a node whose parent is gone (its stdout may be a closed pipe):
+    // a failed write is not an error of the node.
+    let _ = writeln!(std::io::stdout(), "{counters}");
     if reason == wire::ExitReason::ParentGone {
         // The supervisor died without cleaning up: the last node out removes its stale
         // resources and the run's domain (close_domain does nothing while a node is left).

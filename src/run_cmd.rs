@@ -38,6 +38,10 @@ pub(crate) struct RunArgs {
     no_keys: bool,
     #[command(flatten)]
     realtime: crate::realtime_args::RealtimeArgs,
+    /// Run every controller on another host, behind `helirig bridge --remote --listen
+    /// ENDPOINT` there (needs the `zenoh` feature), e.g. tcp/192.168.1.20:7447.
+    #[arg(long, value_name = "ENDPOINT")]
+    remote_controller: Option<String>,
     /// Internal (tests): use this run id instead of a generated one.
     #[arg(long, hide = true, value_name = "ID")]
     run_id: Option<String>,
@@ -107,6 +111,10 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         config.controller.bumpless = false;
     }
     args.realtime.apply(&mut config)?;
+    if let Some(endpoint) = &args.remote_controller {
+        config.controller.remote = Some(endpoint.clone());
+    }
+    crate::bridge_cmd::check_remote(config.controller.remote.as_deref())?;
     let sink = args.sink.sink(&config.scenario);
     let request = supervisor::commands::run::RunRequest {
         sink,

@@ -120,7 +120,8 @@ fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
     child.wait().expect("reaped");
     let run = wire::RunDomain::new(wire::RunId::new(&files.run_id).expect("id"));
     // Its children see their parent gone and exit (iceoryx2 may clean the dead supervisor's
-    // node as they go); the run's domain segment stays.
+    // node as they go); the last one out closes the domain, unless two leave at once and each
+    // sees the other still there — then the domain segment stays for the next run.
     let mut census = run.node_census().expect("census");
     for _ in 0..100 {
         if census.alive == 0 {
@@ -130,10 +131,7 @@ fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
         census = run.node_census().expect("census");
     }
     assert_eq!(census.alive, 0, "{census:?}");
-    assert!(
-        !common::shared_memory_of(&files.run_id).is_empty(),
-        "a killed supervisor leaves its domain segment"
-    );
+    let segment_left = !common::shared_memory_of(&files.run_id).is_empty();
     assert!(
         registry.join(&files.run_id).exists(),
         "its registry entry stays"
@@ -147,9 +145,10 @@ fn the_next_run_cleans_up_after_a_supervisor_killed_with_sigkill() {
         .expect("next run");
     assert!(out.status.success(), "{}", text(&out));
     let said = String::from_utf8_lossy(&out.stderr);
-    assert!(
+    assert_eq!(
         said.contains(&format!("dead supervisor of run {}", files.run_id)),
-        "{said}"
+        segment_left,
+        "the next run says it removed what the dead run left, when something was left: {said}"
     );
     assert_no_stale_resources(&files.run_id);
     assert!(

@@ -52,6 +52,12 @@ impl TickSchedule {
         self.last = Some((tick.header.tick, sim_ns));
     }
 
+    /// When the last tick seen was due (`CLOCK_MONOTONIC` ns), once known.
+    pub fn last_due_ns(&self) -> Option<u64> {
+        let (_, sim_ns) = self.last?;
+        u64::try_from(self.t0_ns? + sim_ns).ok()
+    }
+
     /// When the tick after the last one seen is due (`CLOCK_MONOTONIC` ns), once known.
     pub fn next_due_ns(&self) -> Option<u64> {
         let (_, sim_ns) = self.last?;
@@ -81,6 +87,7 @@ mod tests {
         s.observe(&tick(1, 1_010_300_000));
         s.observe(&tick(2, 1_020_000_200));
         assert_eq!(s.next_due_ns(), Some(1_030_000_200));
+        assert_eq!(s.last_due_ns(), Some(1_020_000_200));
         // A late tick does not move the schedule.
         s.observe(&tick(3, 1_031_000_000));
         assert_eq!(s.next_due_ns(), Some(1_040_000_200));

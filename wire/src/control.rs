@@ -28,7 +28,7 @@ impl ControlKind {
 }
 
 /// Supervisor → nodes: lifecycle orders addressed to one controller id (or all, id 0).
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 #[type_name("helirig.Control")]
 pub struct Control {

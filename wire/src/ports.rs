@@ -29,7 +29,7 @@ use crate::control::{Control, SwapRequest, SwapResponse};
 use crate::error::WireError;
 use crate::names::{Role, ServiceNames, Topic};
 use crate::run::RunDomain;
-use crate::samples::{Command, Estimate, Measurement, Tick, Truth, WIRE_VERSION};
+use crate::samples::{Command, Estimate, Measurement, SampleHeader, Tick, Truth, WIRE_VERSION};
 
 /// The iceoryx2 service variant used for every port of the rig (inter-process, single-threaded ports).
 pub type Transport = iceoryx2::service::ipc::Service;
@@ -99,11 +99,29 @@ impl Topic {
 }
 
 /// A sample type bound to its topic.
-pub trait WireSample: Debug + Copy + ZeroCopySend + 'static {
+///
+/// `Pod`: a sample is its `#[repr(C)]` bytes and nothing else (no padding, no pointers), so it
+/// can also travel as bytes where shared memory does not reach (`helirig bridge`).
+pub trait WireSample: Debug + Copy + ZeroCopySend + bytemuck::Pod + 'static {
     /// The topic this sample is published on.
     const TOPIC: Topic;
     /// True if every floating-point field is finite (non-finite samples are rejected).
     fn is_finite(&self) -> bool;
+    /// The sample's header (tick, time, send time, run token).
+    fn header(&self) -> &SampleHeader;
+    /// The sample's header, to change (a bridge restamps the send time on its host's clock).
+    fn header_mut(&mut self) -> &mut SampleHeader;
+
+    /// The sample's bytes, in this machine's byte order (the layout `crate::layout` asserts).
+    fn as_bytes(&self) -> &[u8] {
+        bytemuck::bytes_of(self)
+    }
+
+    /// The sample whose bytes are `bytes` (any alignment); `None` unless exactly
+    /// `size_of::<Self>()` bytes.
+    fn from_bytes(bytes: &[u8]) -> Option<Self> {
+        (bytes.len() == size_of::<Self>()).then(|| bytemuck::pod_read_unaligned(bytes))
+    }
 }
 
 macro_rules! wire_sample {
@@ -112,6 +130,12 @@ macro_rules! wire_sample {
             const TOPIC: Topic = $topic;
             fn is_finite(&self) -> bool {
                 <$t>::is_finite(self)
+            }
+            fn header(&self) -> &SampleHeader {
+                &self.header
+            }
+            fn header_mut(&mut self) -> &mut SampleHeader {
+                &mut self.header
             }
         }
     };

@@ -52,7 +52,9 @@ fn all_finite(values: &[f64]) -> bool {
 }
 
 /// Common header of every sample.
-#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable,
+)]
 #[repr(C)]
 #[type_name("helirig.SampleHeader")]
 pub struct SampleHeader {
@@ -89,7 +91,7 @@ impl SampleHeader {
 }
 
 /// Supervisor → all: start of tick k (reference, injected noise, active controller).
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 #[type_name("helirig.Tick")]
 pub struct Tick {
@@ -164,7 +166,7 @@ impl Tick {
 }
 
 /// Plant → estimator (and controllers): noisy outputs y_k = H x_k + v_k.
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 #[type_name("helirig.Measurement")]
 pub struct Measurement {
@@ -190,7 +192,7 @@ impl Measurement {
 }
 
 /// Plant → supervisor (and full-state controllers): the true state and what was applied.
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 #[type_name("helirig.Truth")]
 pub struct Truth {
@@ -257,7 +259,7 @@ impl Truth {
 }
 
 /// Estimator → controllers: the Kalman estimate x̂_k.
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 #[type_name("helirig.Estimate")]
 pub struct Estimate {
@@ -310,7 +312,7 @@ impl Estimate {
 }
 
 /// Controller → plant: the command u_k (several controllers publish; the plant applies the active one).
-#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
+#[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 #[type_name("helirig.Command")]
 pub struct Command {

@@ -38,6 +38,9 @@ pub struct BenchPlan {
     pub load: usize,
     /// Which real-time runs.
     pub scheduling: Scheduling,
+    /// Also fly each real-time run with the controller behind `helirig bridge` over a
+    /// loopback Zenoh link (the binary needs the `zenoh` feature).
+    pub remote: bool,
 }
 
 impl Default for BenchPlan {
@@ -48,6 +51,7 @@ impl Default for BenchPlan {
             real_time_s: 10.0,
             load: 0,
             scheduling: Scheduling::Both,
+            remote: false,
         }
     }
 }
@@ -72,6 +76,8 @@ pub struct RealTimePart {
     pub deadline_misses: u64,
     /// What each process got, the clock thread's faults and switches, the steal time.
     pub realtime: RealtimeSummary,
+    /// The controller ran behind the bridge: its link's figures.
+    pub bridge: Option<bridge::BridgeReport>,
 }
 
 /// One design's time.
@@ -180,41 +186,83 @@ pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchEr
 }
 
 /// The real-time runs of `plan`, beside `plan.load` busy processes (started before the first
-/// and stopped after the last, so both runs see the same load).
+/// and stopped after the last, so every run sees the same load); with `plan.remote`, each run
+/// is followed by the same run with the controller behind a loopback bridge.
 fn real_time_parts(req: &RunRequest, plan: BenchPlan) -> Result<Vec<RealTimePart>, LaunchError> {
     let rt = match plan.scheduling {
         Scheduling::Both => vec![true, false],
         Scheduling::Rt => vec![true],
         Scheduling::Other => vec![false],
     };
-    let _load = Load::start(&req.exe, plan.load).map_err(|source| {
-        LaunchError::Rig(crate::rig::RigError::Spawn {
-            name: "busy load".into(),
-            source,
-        })
-    })?;
-    let mut parts = Vec::with_capacity(rt.len());
+    let spawn_err = |name: &str| {
+        let name = name.to_owned();
+        move |source| LaunchError::Rig(crate::rig::RigError::Spawn { name, source })
+    };
+    let _load = Load::start(&req.exe, plan.load).map_err(spawn_err("busy load"))?;
+    let remote = if plan.remote {
+        Some(LoopbackBridge::start(&req.exe).map_err(spawn_err("remote bridge"))?)
+    } else {
+        None
+    };
+    let mut parts = Vec::with_capacity(rt.len() * 2);
     for on in rt {
         let mut r = req.clone();
         r.config.realtime.enabled = on && req.config.realtime.enabled;
-        let s = launch::run(&r)?.summary;
-        let rt_granted = !s.realtime.processes.is_empty()
-            && s.realtime
-                .processes
-                .iter()
-                .all(crate::realtime::Granted::is_fifo);
-        parts.push(RealTimePart {
-            rt_requested: s.realtime.requested,
-            rt_granted,
-            ticks: s.ticks,
-            loop_latency_us: s.loop_latency_us,
-            hop_latency_us: s.hop_latency_us,
-            tick_jitter_us: s.tick_jitter_us,
-            deadline_misses: s.deadline_misses,
-            realtime: s.realtime,
-        });
+        parts.push(part(launch::run(&r)?.summary));
+        if let Some(bridge) = &remote {
+            r.config.controller.remote = Some(bridge.endpoint.clone());
+            parts.push(part(launch::run(&r)?.summary));
+        }
     }
     Ok(parts)
+}
+
+fn part(s: crate::summary::RunSummary) -> RealTimePart {
+    let rt_granted = !s.realtime.processes.is_empty()
+        && s.realtime
+            .processes
+            .iter()
+            .all(crate::realtime::Granted::is_fifo);
+    RealTimePart {
+        rt_requested: s.realtime.requested,
+        rt_granted,
+        ticks: s.ticks,
+        loop_latency_us: s.loop_latency_us,
+        hop_latency_us: s.hop_latency_us,
+        tick_jitter_us: s.tick_jitter_us,
+        deadline_misses: s.deadline_misses,
+        realtime: s.realtime,
+        bridge: s.bridge,
+    }
+}
+
+/// `helirig bridge --remote` on a loopback port, for the bench's bridged runs; stopped
+/// (SIGTERM, then waited for) when dropped.
+struct LoopbackBridge {
+    child: std::process::Child,
+    endpoint: String,
+}
+
+impl LoopbackBridge {
+    fn start(exe: &std::path::Path) -> std::io::Result<Self> {
+        // A port of this process's own, so that two benches on one machine never meet.
+        let endpoint = format!("tcp/127.0.0.1:{}", 40_000 + std::process::id() % 20_000);
+        let child = std::process::Command::new(exe)
+            .args(["bridge", "--remote", "--listen", &endpoint])
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null())
+            .spawn()?;
+        Ok(Self { child, endpoint })
+    }
+}
+
+impl Drop for LoopbackBridge {
+    fn drop(&mut self) {
+        if let Some(pid) = rustix::process::Pid::from_raw(self.child.id() as i32) {
+            let _ = rustix::process::kill_process(pid, rustix::process::Signal::TERM);
+        }
+        let _ = self.child.wait();
+    }
 }
 
 /// The report as text.
@@ -253,12 +301,28 @@ fn part_text(p: &RealTimePart) -> String {
         &p.tick_jitter_us,
         &p.realtime.clock_thread,
     );
-    let asked = if p.rt_requested {
-        "real-time scheduling"
-    } else {
-        "normal priority (--no-rt)"
+    let asked = match (p.rt_requested, &p.bridge) {
+        (true, None) => "real-time scheduling".to_owned(),
+        (false, None) => "normal priority (--no-rt)".to_owned(),
+        (true, Some(b)) => format!(
+            "real-time scheduling, controller behind the bridge ({})",
+            b.endpoint
+        ),
+        (false, Some(b)) => format!(
+            "normal priority (--no-rt), controller behind the bridge ({})",
+            b.endpoint
+        ),
     };
-    format!(
+    let bridge = p.bridge.as_ref().map_or(String::new(), |b| {
+        format!(
+            "    bridge: link round trip p50 {:.1}  p99 {:.1} us, remote controller p50 {:.1}  p99 {:.1} us\n",
+            b.link_round_trip_us.p50,
+            b.link_round_trip_us.p99,
+            b.remote_node_us.p50,
+            b.remote_node_us.p99
+        )
+    });
+    let text = format!(
         "  {asked}, {} ticks: {}\n\
          \x20   loop latency p50 {:.1}  p99 {:.1}  max {:.1} us\n\
          \x20   one hop, tick → plant     p50 {:.1}  p99 {:.1} us\n\
@@ -286,5 +350,6 @@ fn part_text(p: &RealTimePart) -> String {
         p.realtime
             .steal_ms
             .map_or("?".to_owned(), |s| format!("{s:.0}")),
-    )
+    );
+    text + &bridge
 }

@@ -123,6 +123,7 @@ pub fn run(req: &RunRequest) -> Result<RunReport, LaunchError> {
         keys: req.keys,
         realtime: req.config.realtime.clone(),
         inherited_cpus: crate::realtime::current_cpus(),
+        remote_controller: req.config.controller.remote.clone(),
     };
     let (mut writer, mut viz) = open_outputs(req, &setup, &run, &label)?;
     viz.event(0.0, 0, &format!("start: controller {label}"));

@@ -7,3 +7,4 @@ pub mod scenario;
 pub mod schedule;
 pub mod setup;
 mod validate;
+pub use validate::endpoint_problem;

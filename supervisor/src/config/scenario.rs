@@ -109,6 +109,10 @@ pub struct ControllerSettings {
     /// A `[controllers.NAME]` entry to start with instead of `kind` (`run --controller NAME`).
     #[serde(default)]
     pub named: Option<String>,
+    /// Run the controller on another host, behind `helirig bridge --remote --listen ENDPOINT`
+    /// there: its Zenoh endpoint, `tcp/HOST:PORT` or `udp/HOST:PORT` (`run --remote-controller`).
+    #[serde(default)]
+    pub remote: Option<String>,
 }
 
 fn default_kind() -> Kind {
@@ -126,6 +130,7 @@ impl Default for ControllerSettings {
             bumpless: true,
             command: None,
             named: None,
+            remote: None,
         }
     }
 }

@@ -134,6 +134,13 @@ impl Scenario {
                 "must name a program: [\"path\", \"args\"...]".to_owned(),
             ));
         }
+        if let Some(m) = self.controller.remote.as_deref().and_then(endpoint_problem) {
+            return Err(problem(
+                "controller.remote",
+                table_span(text, "controller"),
+                m,
+            ));
+        }
         Ok(())
     }
 
@@ -180,4 +187,16 @@ pub(super) fn table_span(text: &str, name: &str) -> std::ops::Range<usize> {
         offset += line.len();
     }
     0..0
+}
+
+/// What is wrong with a bridge endpoint, if anything: it must be `tcp/HOST:PORT` or
+/// `udp/HOST:PORT` (the transports the bridge is built with).
+pub fn endpoint_problem(endpoint: &str) -> Option<String> {
+    let rest = endpoint
+        .strip_prefix("tcp/")
+        .or_else(|| endpoint.strip_prefix("udp/"));
+    let ok = rest
+        .and_then(|r| r.rsplit_once(':'))
+        .is_some_and(|(host, port)| !host.is_empty() && port.parse::<u16>().is_ok_and(|p| p > 0));
+    (!ok).then(|| format!("{endpoint:?} is not a Zenoh endpoint tcp/HOST:PORT or udp/HOST:PORT"))
 }

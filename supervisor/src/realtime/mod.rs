@@ -175,6 +175,19 @@ fn prefault_stack() {
 /// SCHED_FIFO with reset-on-fork) and reports what the kernel granted. Nothing here fails the
 /// run: what is refused is in [`Granted::note`].
 pub(crate) fn enter(process: &str, req: &Request) -> Granted {
+    enter_thread(process, req, true)
+}
+
+/// [`enter`] for a process whose every thread is part of the loop (`helirig bridge`: its relay
+/// threads and Zenoh's I/O threads carry the loop's samples): SCHED_FIFO *without*
+/// reset-on-fork, so that the threads the calling thread creates afterwards inherit it. Call
+/// it before they are created. Those threads block when idle (Zenoh's runtime parks its
+/// workers; the relays wait on events or channels with timeouts), so none spins unbounded.
+pub fn enter_inherited(process: &str, req: &Request) -> Granted {
+    enter_thread(process, req, false)
+}
+
+fn enter_thread(process: &str, req: &Request, reset_on_fork: bool) -> Granted {
     let mut notes: Vec<String> = req.why_not.iter().cloned().collect();
     if let Some(cpus) = &req.cpus
         && let Err(e) = set_cpus(cpus)
@@ -190,7 +203,7 @@ pub(crate) fn enter(process: &str, req: &Request) -> Granted {
     }
     prefault_stack();
     if let Some(p) = req.fifo_priority
-        && let Err(e) = sys::set_scheduler(sys::SCHED_FIFO, i32::from(p), true)
+        && let Err(e) = sys::set_scheduler(sys::SCHED_FIFO, i32::from(p), reset_on_fork)
     {
         notes.push(format!("SCHED_FIFO {p} refused: {e}"));
     }

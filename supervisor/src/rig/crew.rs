@@ -5,6 +5,7 @@
 use super::process::{self, NodeExit, NodeProcess};
 use super::{EXIT_GRACE, READY_TIMEOUT, RigError, RigOptions};
 use crate::config::setup::Setup;
+use bridge::launch::Program;
 use controller::Kind;
 use controller::runtime::Feedback;
 use iceoryx2::node::Node;
@@ -95,7 +96,9 @@ pub(crate) fn node_args(
 }
 
 /// Starts a controller process with wire id `id`; `bumpless` turns on bumpless tracking
-/// (a controller that takes over a running loop).
+/// (a controller that takes over a running loop). With [`RigOptions::remote_controller`] set,
+/// the process started here is the bridge's stand-in (`helirig bridge --connect …`), and the
+/// controller itself runs behind it on the remote host, started the same way there.
 ///
 /// # Errors
 /// [`RigError::Spawn`].
@@ -108,7 +111,59 @@ pub(crate) fn spawn_controller(
     spin: Duration,
 ) -> Result<NodeProcess, RigError> {
     let name = format!("controller-{id}");
-    let spawned = match launch {
+    let spawn_err = |source| RigError::Spawn {
+        name: name.clone(),
+        source,
+    };
+    let (program, args) = controller_command(launch, id, bumpless, opts, config_json, spin)
+        .ok_or_else(|| spawn_err(std::io::Error::other("empty controller command")))?;
+    let env: &[(&str, &str)] = match (launch, bumpless) {
+        (Launch::External(_) | Launch::Named(..), true) => &[(BUMPLESS_ENV, "1")],
+        _ => &[],
+    };
+    let (program, args) = match &opts.remote_controller {
+        None => (program, args),
+        Some(endpoint) => {
+            let inner = match program {
+                Program::Helirig => bridge::launch::HELIRIG_ARG.to_owned(),
+                Program::Path(p) => p,
+            };
+            let mut outer: Vec<String> = vec![
+                "bridge".into(),
+                "--connect".into(),
+                endpoint.clone(),
+                "--run".into(),
+                opts.run.to_arg(),
+                "--name".into(),
+                name.clone(),
+                "--spin-us".into(),
+                spin.as_micros().to_string(),
+                "--".into(),
+                inner,
+            ];
+            outer.extend(args);
+            (Program::Helirig, outer)
+        }
+    };
+    let exe = match &program {
+        Program::Helirig => opts.exe.clone(),
+        Program::Path(p) => p.into(),
+    };
+    process::spawn_with_env(&exe, &name, &args, opts.run_token, env).map_err(spawn_err)
+}
+
+/// The program and arguments of a controller process as run on this host: helirig's own
+/// `node controller`, or the external command with `--run` and `--id` appended. `None` for an
+/// empty external command.
+fn controller_command(
+    launch: &Launch,
+    id: u32,
+    bumpless: bool,
+    opts: &RigOptions,
+    config_json: &str,
+    spin: Duration,
+) -> Option<(Program, Vec<String>)> {
+    match launch {
         Launch::Builtin(kind) => {
             let mut args = node_args("controller", opts, config_json, spin);
             args.extend([
@@ -120,13 +175,10 @@ pub(crate) fn spawn_controller(
             if bumpless {
                 args.push("--bumpless".into());
             }
-            process::spawn(&opts.exe, &name, &args, opts.run_token)
+            Some((Program::Helirig, args))
         }
         Launch::External(cmd) | Launch::Named(_, cmd) => {
-            let (program, rest) = cmd.split_first().ok_or_else(|| RigError::Spawn {
-                name: name.clone(),
-                source: std::io::Error::other("empty controller command"),
-            })?;
+            let (program, rest) = cmd.split_first()?;
             let mut args: Vec<String> = rest.to_vec();
             args.extend([
                 "--run".into(),
@@ -134,21 +186,9 @@ pub(crate) fn spawn_controller(
                 "--id".into(),
                 id.to_string(),
             ]);
-            let env: &[(&str, &str)] = if bumpless {
-                &[(BUMPLESS_ENV, "1")]
-            } else {
-                &[]
-            };
-            process::spawn_with_env(
-                std::path::Path::new(program),
-                &name,
-                &args,
-                opts.run_token,
-                env,
-            )
+            Some((Program::Path(program.clone()), args))
         }
-    };
-    spawned.map_err(|source| RigError::Spawn { name, source })
+    }
 }
 
 /// The controller a flight starts with, and what it measures: the scenario's named program,

@@ -63,6 +63,9 @@ pub struct RigOptions {
     /// The CPUs the supervisor may run on before its clock thread is pinned: what a node
     /// without its own CPU list gets (see `crate::realtime::RealtimeSettings::node_request`).
     pub inherited_cpus: Vec<usize>,
+    /// The Zenoh endpoint of a remote bridge (`tcp/HOST:PORT`): every controller of the run is
+    /// started there, behind a local stand-in (`[controller] remote`, `--remote-controller`).
+    pub remote_controller: Option<String>,
 }
 
 /// Why the rig could not fly.

@@ -187,6 +187,10 @@ pub struct RunSummary {
     /// The loop latency split at its process hops, µs.
     #[serde(default)]
     pub hop_latency_us: HopLatency,
+    /// A controller behind `helirig bridge`: the link's part of plant → command, as the last
+    /// bridged controller's stand-in measured it (`None`: every controller ran on this host).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bridge: Option<bridge::BridgeReport>,
     /// Wall-clock time of the flight, s.
     pub wall_time_s: f64,
     /// Ticks per wall-clock second.
@@ -249,6 +253,7 @@ pub(crate) fn summarize(
             o.timing.tick_jitter_us.percentiles()
         },
         hop_latency_us: o.timing.hop_latency(),
+        bridge: nodes::last_bridge(&o.node_exits),
         wall_time_s: o.wall_time_s,
         ticks_per_s: if o.wall_time_s > 0.0 {
             ticks as f64 / o.wall_time_s

@@ -79,3 +79,15 @@ pub(crate) fn rejected_total(exits: &[NodeExit]) -> u64 {
         .filter_map(|e| e.report.as_ref()?.rejected)
         .sum()
 }
+
+/// The link figures of the last bridged node that reported them (see [`bridge::BridgeReport`]).
+pub(crate) fn last_bridge(exits: &[NodeExit]) -> Option<bridge::BridgeReport> {
+    exits.iter().rev().find_map(|e| {
+        let value = e
+            .report
+            .as_ref()?
+            .counters
+            .get(bridge::report::REPORT_KEY)?;
+        serde_json::from_value(value.clone()).ok()
+    })
+}

@@ -4,6 +4,24 @@ use super::RunSummary;
 
 /// The end-of-run table.
 pub fn table(s: &RunSummary) -> String {
+    let mut out = figures(s);
+    if let Some(b) = &s.bridge {
+        out.push_str(&format!(
+            "\nbridge, p50 / p99    link round trip {:.1} / {:.1}   remote controller {:.1} / {:.1} us \
+             (inside plant → command; {}, remote domain {}, {} frames refused)",
+            b.link_round_trip_us.p50,
+            b.link_round_trip_us.p99,
+            b.remote_node_us.p50,
+            b.remote_node_us.p99,
+            b.endpoint,
+            b.remote_domain,
+            b.rejected_frames
+        ));
+    }
+    out
+}
+
+fn figures(s: &RunSummary) -> String {
     let deg = |r: f64| r.to_degrees();
     format!(
         "run {} ({}, {}): {} ticks in {:.2} s wall ({:.0} ticks/s)\n\

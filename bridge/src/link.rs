@@ -1,0 +1,98 @@
+//! The Zenoh session of either end: peer mode, only the endpoint given (no multicast or gossip
+//! discovery, so two rigs on one network never meet by accident), a 1 s link lease (a silent
+//! peer is dropped within a second, i.e. within 100 ticks at 100 Hz), and publishers that send
+//! at once (`express`: no batching) at real-time priority, blocking rather than dropping.
+
+use core::time::Duration;
+
+use zenoh::qos::{CongestionControl, Priority};
+use zenoh::{Session, Wait};
+
+use crate::error::BridgeError;
+
+/// A silent link is declared dead after this long (Zenoh's link lease; 4 keep-alives in it).
+pub const LEASE: Duration = Duration::from_millis(1000);
+
+/// How one end opens its session.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The remote bridge: listens on the endpoint.
+    Listen,
+    /// The stand-in: connects to the endpoint, retrying every 100–500 ms for up to this long
+    /// (opening the session waits for it), then keeps retrying in the background.
+    Connect(Duration),
+}
+
+pub(crate) fn zenoh_err(what: &str) -> impl FnOnce(zenoh::Error) -> BridgeError + '_ {
+    move |source| BridgeError::Zenoh {
+        what: what.to_owned(),
+        source,
+    }
+}
+
+fn set(config: &mut zenoh::Config, key: &str, value: &str) -> Result<(), BridgeError> {
+    config
+        .insert_json5(key, value)
+        .map_err(zenoh_err(&format!("config {key} = {value}")))
+}
+
+/// Opens the session of `role` on `endpoint` (`tcp/HOST:PORT`, `udp/HOST:PORT`).
+///
+/// # Errors
+/// [`BridgeError::Zenoh`] for a malformed endpoint or one that cannot be listened on.
+pub fn open(role: Role, endpoint: &str) -> Result<Session, BridgeError> {
+    let mut config = zenoh::Config::default();
+    set(&mut config, "mode", "\"peer\"")?;
+    set(&mut config, "scouting/multicast/enabled", "false")?;
+    set(&mut config, "scouting/gossip/enabled", "false")?;
+    set(
+        &mut config,
+        "transport/link/tx/lease",
+        &LEASE.as_millis().to_string(),
+    )?;
+    let endpoints = serde_json::to_string(&[endpoint]).map_err(BridgeError::Launch)?;
+    match role {
+        Role::Listen => {
+            set(&mut config, "listen/endpoints", &endpoints)?;
+            // The stand-ins connect to us; we connect to nobody.
+            set(&mut config, "listen/exit_on_failure", "true")?;
+        }
+        Role::Connect(wait) => {
+            set(&mut config, "listen/endpoints", "[]")?;
+            set(&mut config, "connect/endpoints", &endpoints)?;
+            // Wait for the remote bridge while opening: one that comes up later (or comes
+            // back after a loss) is found within half a second of its start.
+            set(
+                &mut config,
+                "connect/timeout_ms",
+                &wait.as_millis().max(1).to_string(),
+            )?;
+            set(&mut config, "connect/exit_on_failure", "false")?;
+            set(
+                &mut config,
+                "connect/retry",
+                "{ period_init_ms: 100, period_max_ms: 500, period_increase_factor: 2 }",
+            )?;
+        }
+    }
+    zenoh::open(config)
+        .wait()
+        .map_err(zenoh_err(&format!("open a session on {endpoint}")))
+}
+
+/// A publisher for the loop's frames on `key`.
+///
+/// # Errors
+/// [`BridgeError::Zenoh`].
+pub fn publisher(
+    session: &Session,
+    key: String,
+) -> Result<zenoh::pubsub::Publisher<'static>, BridgeError> {
+    session
+        .declare_publisher(key)
+        .congestion_control(CongestionControl::Block)
+        .priority(Priority::RealTime)
+        .express(true)
+        .wait()
+        .map_err(zenoh_err("declare a publisher"))
+}

@@ -1,0 +1,31 @@
+//! What a stand-in adds to its node's exit report: the link's figures, under the key
+//! [`REPORT_KEY`] of the report's JSON line (the supervisor's summary reads it back).
+
+use serde::{Deserialize, Serialize};
+
+use crate::histogram::Percentiles;
+
+/// The key of [`BridgeReport`] in a node's report line.
+pub const REPORT_KEY: &str = "bridge";
+
+/// A bridged node's link, as its stand-in measured it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BridgeReport {
+    /// The remote bridge's Zenoh endpoint.
+    pub endpoint: String,
+    /// The iceoryx2 domain (run id) the node ran in on the remote host.
+    pub remote_domain: String,
+    /// Per command: the last input's departure here → the command's arrival here, less the
+    /// time the remote side held it (both directions of the link, Zenoh and the bridge threads'
+    /// wake-ups included), µs.
+    pub link_round_trip_us: Percentiles,
+    /// Per command: the last input's arrival on the remote host → the command's departure from
+    /// it (the node's wake-up and step, and the remote bridge's relay), µs.
+    pub remote_node_us: Percentiles,
+    /// Frames refused (wrong wire version, size or run token).
+    pub rejected_frames: u64,
+    /// The link was lost (the stand-in then exits with `stand_in::LOST_EXIT_CODE`, and the
+    /// supervisor handles it as the node's death).
+    #[serde(default)]
+    pub link_lost: bool,
+}
