@@ -256,6 +256,11 @@ mod linked {
             2,
             "the lost stand-in and the resumed one"
         );
+        assert_eq!(
+            controllers[0]["bridge"]["link_lost"], true,
+            "the summary says which link was lost: {controllers:?}"
+        );
+        assert_eq!(controllers[0]["exit"], "exit status: 3");
         assert!(
             controllers
                 .iter()
