@@ -98,21 +98,10 @@ mod linked {
     /// Asserts `a` equals `b` record for record, naming the first tick that differs.
     fn assert_same_records(a: &[TickRecord], b: &[TickRecord], what: &str) {
         assert_eq!(a.len(), b.len(), "{what}: record counts");
-        let (a, b) = (strip(a), strip(b));
+        let (a, b) = (without_timing(a), without_timing(b));
         if let Some((x, y)) = a.iter().zip(&b).find(|(x, y)| x != y) {
             panic!("{what}: tick {} differs:\n{x:?}\n{y:?}", x.tick);
         }
-    }
-
-    fn strip(v: &[TickRecord]) -> Vec<TickRecord> {
-        v.iter()
-            .cloned()
-            .map(|mut r| {
-                r.loop_latency_us = 0.0;
-                r.tick_jitter_us = 0.0;
-                r
-            })
-            .collect()
     }
 
     fn fly(

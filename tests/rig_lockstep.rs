@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{assert_no_stale_resources, helirig, scratch, summary, text};
+use common::{assert_no_stale_resources, helirig, scratch, summary, text, without_timing};
 use supervisor::record::TickRecord;
 
 /// Flies `kind` on the helix in lockstep for `duration_s` and returns (summary, records).
@@ -118,17 +118,11 @@ fn same_seed_gives_identical_records_and_another_seed_other_noise() {
     let (_, a) = fly("det-a", "lqgi", "2", "11");
     let (_, b) = fly("det-b", "lqgi", "2", "11");
     let (_, c) = fly("det-c", "lqgi", "2", "12");
-    let strip = |v: &[TickRecord]| -> Vec<TickRecord> {
-        v.iter()
-            .cloned()
-            .map(|mut r| {
-                r.loop_latency_us = 0.0;
-                r.tick_jitter_us = 0.0;
-                r
-            })
-            .collect()
-    };
-    assert_eq!(strip(&a), strip(&b), "same seed, same records");
+    assert_eq!(
+        without_timing(&a),
+        without_timing(&b),
+        "same seed, same records"
+    );
     assert_ne!(
         a[50].measured_ftps, c[50].measured_ftps,
         "another seed, other noise"

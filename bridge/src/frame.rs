@@ -7,7 +7,7 @@
 //! |---|---|
 //! | 0..4 | magic `HRB1` |
 //! | 4..8 | `wire::WIRE_VERSION` of the sender |
-//! | 8 | kind: 1 + the topic's index in `Topic::ALL` for a sample, 16 ready, 17 line, 18 exit |
+//! | 8 | kind: the topic's wake event id (`Topic::event_id`, 1–6) for a sample, 16 ready, 17 line, 18 exit |
 //! | 9..16 | zero |
 //! | 16..24 | `relay_ns`: for a Command, the time the remote bridge held the loop (its last input's arrival → the command's departure, on its clock); else 0 |
 //! | 24.. | the body: the sample's bytes, the line's UTF-8, or the exit code (`i32`) |
@@ -15,6 +15,7 @@
 //! A frame of another wire version is refused with both versions named; a sample whose size is
 //! not its type's, or whose run token is not the run's, is refused by [`decode_sample`].
 
+use iceoryx2::prelude::EventId;
 use wire::ports::WireSample;
 use wire::{Topic, WIRE_VERSION};
 
@@ -47,10 +48,6 @@ pub enum Frame<'a> {
     Exit(i32),
 }
 
-fn topic_index(topic: Topic) -> u8 {
-    Topic::ALL.iter().position(|t| *t == topic).unwrap_or(0) as u8
-}
-
 /// Writes `frame` into `out` (cleared first, so one buffer serves every frame).
 pub fn encode(frame: &Frame<'_>, out: &mut Vec<u8>) {
     out.clear();
@@ -59,7 +56,7 @@ pub fn encode(frame: &Frame<'_>, out: &mut Vec<u8>) {
     let (kind, relay_ns) = match frame {
         Frame::Sample {
             topic, relay_ns, ..
-        } => (1 + topic_index(*topic), *relay_ns),
+        } => (topic.event_id().as_value() as u8, *relay_ns),
         Frame::Ready => (READY, 0),
         Frame::Line(_) => (LINE, 0),
         Frame::Exit(_) => (EXIT, 0),
@@ -122,12 +119,14 @@ pub fn decode(bytes: &[u8]) -> Result<Frame<'_>, BridgeError> {
             .map(Frame::Line)
             .map_err(|e| bad(format!("line: {e}"))),
         EXIT if body.len() == 4 => Ok(Frame::Exit(i32::from_le_bytes(word(body, 0)))),
-        k if (1..=Topic::ALL.len() as u8).contains(&k) => Ok(Frame::Sample {
-            topic: Topic::ALL[usize::from(k - 1)],
-            bytes: body,
-            relay_ns,
-        }),
-        k => Err(bad(format!("kind {k} with a {}-byte body", body.len()))),
+        k => match Topic::from_event_id(EventId::new(usize::from(k))) {
+            Some(topic) => Ok(Frame::Sample {
+                topic,
+                bytes: body,
+                relay_ns,
+            }),
+            None => Err(bad(format!("kind {k} with a {}-byte body", body.len()))),
+        },
     }
 }
 

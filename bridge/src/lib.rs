@@ -10,12 +10,11 @@
 //! The link's loss ends the stand-in, which the supervisor sees as the node's death.
 //!
 //! Without the `zenoh` feature only the parts that need no network are built: the frames
-//! ([`frame`]), the launch messages ([`launch`]), the key names ([`keys`]), the latency
-//! histogram ([`histogram`]) and the stand-in's report ([`report`]).
+//! ([`frame`]), the launch messages ([`launch`]), the key names ([`keys`]) and the stand-in's
+//! report ([`report`]).
 
 pub mod error;
 pub mod frame;
-pub mod histogram;
 pub mod keys;
 pub mod launch;
 #[cfg(feature = "zenoh")]

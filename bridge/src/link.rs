@@ -5,7 +5,9 @@
 
 use core::time::Duration;
 
+use zenoh::pubsub::Subscriber;
 use zenoh::qos::{CongestionControl, Priority};
+use zenoh::sample::{Sample, SampleKind};
 use zenoh::{Session, Wait};
 
 use crate::error::BridgeError;
@@ -95,4 +97,27 @@ pub fn publisher(
         .express(true)
         .wait()
         .map_err(zenoh_err("declare a publisher"))
+}
+
+/// Calls `gone` when the liveliness token `key` goes (its holder ended, or the link to it was
+/// silent for [`LEASE`]); the watch lasts as long as the returned subscriber.
+///
+/// # Errors
+/// [`BridgeError::Zenoh`] naming `what`.
+pub fn on_token_gone(
+    session: &Session,
+    key: String,
+    what: &str,
+    gone: impl Fn() + Send + Sync + 'static,
+) -> Result<Subscriber<()>, BridgeError> {
+    session
+        .liveliness()
+        .declare_subscriber(key)
+        .callback(move |s: Sample| {
+            if s.kind() == SampleKind::Delete {
+                gone();
+            }
+        })
+        .wait()
+        .map_err(zenoh_err(what))
 }

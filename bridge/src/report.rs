@@ -2,8 +2,7 @@
 //! [`REPORT_KEY`] of the report's JSON line (the supervisor's summary reads it back).
 
 use serde::{Deserialize, Serialize};
-
-use crate::histogram::Percentiles;
+use wire::latency::LogHistogram;
 
 /// The key of [`BridgeReport`] in a node's report line.
 pub const REPORT_KEY: &str = "bridge";
@@ -28,4 +27,30 @@ pub struct BridgeReport {
     /// supervisor handles it as the node's death).
     #[serde(default)]
     pub link_lost: bool,
+}
+
+/// p50 / p99 / max of a latency histogram (`wire::latency::LogHistogram`), µs, and how many
+/// values it took in.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Percentiles {
+    /// Median.
+    pub p50: f64,
+    /// 99th percentile.
+    pub p99: f64,
+    /// Largest value seen.
+    pub max: f64,
+    /// Values taken in.
+    pub count: u64,
+}
+
+impl Percentiles {
+    /// The percentiles of `h` (all zero when empty).
+    pub fn of(h: &LogHistogram) -> Self {
+        Self {
+            p50: h.percentile(0.5),
+            p99: h.percentile(0.99),
+            max: h.max(),
+            count: h.len(),
+        }
+    }
 }

@@ -179,3 +179,19 @@ pub fn text(out: &Output) -> String {
         String::from_utf8_lossy(&out.stderr)
     )
 }
+
+/// `records` with their timing (measured only by the rig, different in every run) zeroed, for
+/// comparing two runs record by record.
+pub fn without_timing(
+    records: &[supervisor::record::TickRecord],
+) -> Vec<supervisor::record::TickRecord> {
+    records
+        .iter()
+        .cloned()
+        .map(|mut r| {
+            r.loop_latency_us = 0.0;
+            r.tick_jitter_us = 0.0;
+            r
+        })
+        .collect()
+}

@@ -116,14 +116,8 @@ impl Endpoint {
     /// # Errors
     /// [`WireError`].
     pub fn notify_supervisor(&self, event: iceoryx2::prelude::EventId) -> Result<(), WireError> {
-        self.supervisor_wake
-            .notify_with_custom_event_id(event)
-            .map(|_| ())
-            .map_err(|e| WireError::Service {
-                service: self.names.wake(Role::Supervisor),
-                what: "notify".into(),
-                reason: format!("{e:?}"),
-            })
+        let service = self.names.wake(Role::Supervisor);
+        ports::notify_event(&self.supervisor_wake, &service, event).map(|_| ())
     }
 
     /// Waits for input, see [`Waiter::wait`].

@@ -10,6 +10,7 @@ pub mod control;
 pub mod endpoint;
 pub mod error;
 mod fixed_str;
+pub mod latency;
 pub mod layout;
 pub mod names;
 mod orphans;

@@ -13,7 +13,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::{
-    AttributeVerifier, MessagingPattern, NodeBuilder, NodeName, PortFactory as _, Service,
+    AttributeVerifier, EventId, MessagingPattern, NodeBuilder, NodeName, PortFactory as _, Service,
     ServiceName, ZeroCopySend,
 };
 use iceoryx2::service::builder::event::EventOpenOrCreateError;
@@ -380,6 +380,18 @@ pub fn notify(notifier: &Notifier<Transport>, topic: Topic) -> Result<usize, Wir
     notifier
         .notify_with_custom_event_id(topic.event_id())
         .map_err(|e| service_err(topic.as_str(), "notify", e))
+}
+
+/// Sends event `id` on a wake event (`service`: its name, for the error), e.g. a node's
+/// readiness on the supervisor's.
+pub fn notify_event(
+    notifier: &Notifier<Transport>,
+    service: &str,
+    id: EventId,
+) -> Result<usize, WireError> {
+    notifier
+        .notify_with_custom_event_id(id)
+        .map_err(|e| service_err(service, "notify", e))
 }
 
 /// Receives the newest available sample, dropping older ones still queued. `None` if none.

@@ -18,7 +18,6 @@ use relays::{inbound, outbound};
 use wire::{RunDomain, TOKEN_ENV};
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::{Publisher, Subscriber};
-use zenoh::sample::{Sample, SampleKind};
 use zenoh::{Session, Wait};
 
 use crate::error::BridgeError;
@@ -72,16 +71,12 @@ impl NodeSession {
         let (run_id, link_name) = (request.run_id.as_str(), request.link.as_str());
         let flags = Arc::new(Flags::default());
         let watched = Arc::clone(&flags);
-        let watch = session
-            .liveliness()
-            .declare_subscriber(keys::alive(run_id, link_name, Side::Local))
-            .callback(move |s: Sample| {
-                if s.kind() == SampleKind::Delete {
-                    watched.local_gone.store(true, Ordering::SeqCst);
-                }
-            })
-            .wait()
-            .map_err(zenoh_err("watch the stand-in"))?;
+        let watch = link::on_token_gone(
+            session,
+            keys::alive(run_id, link_name, Side::Local),
+            "watch the stand-in",
+            move || watched.local_gone.store(true, Ordering::SeqCst),
+        )?;
         let (mut threads, pid) = start_relays(session, &request, &domain, &flags)?;
         let child = match spawn(&request, &domain) {
             Ok(c) => c,

@@ -13,14 +13,14 @@ use zenoh::sample::Sample;
 use super::{Ended, POLL, Shared, StandIn};
 use crate::error::BridgeError;
 use crate::frame::{self, Frame};
-use crate::histogram::Histogram;
+use wire::latency::LogHistogram;
 
 /// What the downlink collected.
 #[derive(Debug, Default)]
 pub(super) struct Downlink {
     pub(super) lines: Vec<String>,
-    pub(super) link_us: Histogram,
-    pub(super) remote_us: Histogram,
+    pub(super) link_us: LogHistogram,
+    pub(super) remote_us: LogHistogram,
     pub(super) rejected: u64,
 }
 
@@ -78,19 +78,16 @@ pub(super) fn downlink(
                     ports::notify(&wake_plant, Topic::Command)?;
                     let round_trip = now.saturating_sub(shared.last_up_ns.load(Ordering::SeqCst));
                     got.link_us
-                        .push(round_trip.saturating_sub(relay_ns) as f64 / 1e3);
-                    got.remote_us.push(relay_ns as f64 / 1e3);
+                        .record(round_trip.saturating_sub(relay_ns) as f64 / 1e3);
+                    got.remote_us.record(relay_ns as f64 / 1e3);
                 }
                 Err(_) => got.rejected += 1,
             },
-            Ok(Frame::Ready) => wake_supervisor
-                .notify_with_custom_event_id(Role::Controller.ready_event_id())
-                .map(|_| ())
-                .map_err(|e| wire::WireError::Service {
-                    service: names.wake(Role::Supervisor),
-                    what: "notify".into(),
-                    reason: format!("{e:?}"),
-                })?,
+            Ok(Frame::Ready) => {
+                let service = names.wake(Role::Supervisor);
+                let ready = Role::Controller.ready_event_id();
+                ports::notify_event(&wake_supervisor, &service, ready)?;
+            }
             Ok(Frame::Line(line)) => got.lines.push(line.to_owned()),
             Ok(Frame::Exit(code)) => return Ok((Ended::Exited(code), got)),
             Ok(Frame::Sample { .. }) | Err(_) => got.rejected += 1,

@@ -22,13 +22,14 @@ use wire::{ExitReason, RunDomain, WIRE_VERSION};
 use zenoh::handlers::FifoChannelHandler;
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::{Publisher, Subscriber};
-use zenoh::sample::{Sample, SampleKind};
+use zenoh::sample::Sample;
 use zenoh::{Session, Wait};
 
 use crate::error::BridgeError;
 use crate::keys::{self, Side};
 use crate::launch::{LaunchReply, LaunchRequest, Program};
 use crate::link::{self, zenoh_err};
+use crate::report::Percentiles;
 
 /// Exit code of a stand-in whose link was lost (the node is then dead to the supervisor).
 pub const LOST_EXIT_CODE: i32 = 3;
@@ -133,16 +134,12 @@ impl Link {
             .map_err(zenoh_err("subscribe to the node's frames"))?;
         let shared = Arc::new(Shared::default());
         let watched = Arc::clone(&shared);
-        let watch = session
-            .liveliness()
-            .declare_subscriber(keys::alive(&run_id, &link_name, Side::Remote))
-            .callback(move |s: Sample| {
-                if s.kind() == SampleKind::Delete {
-                    watched.lost.store(true, Ordering::SeqCst);
-                }
-            })
-            .wait()
-            .map_err(zenoh_err("watch the remote session"))?;
+        let watch = link::on_token_gone(
+            &session,
+            keys::alive(&run_id, &link_name, Side::Remote),
+            "watch the remote session",
+            move || watched.lost.store(true, Ordering::SeqCst),
+        )?;
         let request = LaunchRequest {
             wire_version: WIRE_VERSION,
             run_id,
@@ -286,8 +283,8 @@ fn print_report(cfg: &StandIn, domain: &str, got: &Downlink, link_lost: bool) {
     let report = crate::BridgeReport {
         endpoint: cfg.endpoint.clone(),
         remote_domain: domain.to_owned(),
-        link_round_trip_us: got.link_us.percentiles(),
-        remote_node_us: got.remote_us.percentiles(),
+        link_round_trip_us: Percentiles::of(&got.link_us),
+        remote_node_us: Percentiles::of(&got.remote_us),
         rejected_frames: got.rejected,
         link_lost,
     };

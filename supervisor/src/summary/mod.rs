@@ -246,11 +246,11 @@ pub(crate) fn summarize(
         max_abs_input_rad: m.max_abs_input_rad,
         max_abs_demand_rad: m.max_abs_demand_rad,
         saturated_fraction: m.saturated_fraction,
-        loop_latency_us: o.timing.loop_latency_us.percentiles(),
+        loop_latency_us: tally::percentiles(&o.timing.loop_latency_us),
         tick_jitter_us: if lockstep {
             Percentiles::default()
         } else {
-            o.timing.tick_jitter_us.percentiles()
+            tally::percentiles(&o.timing.tick_jitter_us)
         },
         hop_latency_us: o.timing.hop_latency(),
         bridge: nodes::last_bridge(&o.node_exits),
