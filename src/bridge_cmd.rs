@@ -25,6 +25,9 @@ pub(crate) struct BridgeArgs {
     /// Internal: the node's spin before it blocks, µs.
     #[arg(long, hide = true, default_value_t = 0)]
     spin_us: u64,
+    /// Internal: the stand-in's real-time scheduling, JSON (`supervisor::realtime::Request`).
+    #[arg(long, hide = true, value_name = "JSON")]
+    realtime: Option<String>,
     /// The remote bridge's SCHED_FIFO priority (its relay and Zenoh threads carry the loop's
     /// samples; the nodes it starts take their own, as asked by the supervisor).
     #[arg(long, value_name = "N", default_value_t = 50, conflicts_with = "no_rt")]
@@ -99,14 +102,14 @@ pub(crate) fn bridge(args: &BridgeArgs) -> Result<()> {
     let Some((program, rest)) = args.command.split_first() else {
         return Err(UsageError("--connect needs the node's command after `--`".into()).into());
     };
-    // The stand-in takes the scheduling its node was asked for (the `--realtime` among the
-    // node's arguments), for itself and the threads it starts.
-    let request = rest
-        .iter()
-        .position(|a| a == "--realtime")
-        .and_then(|i| rest.get(i + 1))
-        .and_then(|json| serde_json::from_str(json).ok())
-        .unwrap_or_default();
+    // The stand-in takes the scheduling the supervisor asked for the controller, for itself
+    // and the threads it starts (Zenoh's among them).
+    let request = match &args.realtime {
+        Some(json) => {
+            serde_json::from_str(json).map_err(|e| UsageError(format!("--realtime: {e}")))?
+        }
+        None => supervisor::realtime::Request::default(),
+    };
     supervisor::realtime::enter_inherited("bridge", &request);
     let cfg = bridge::stand_in::StandIn {
         endpoint: endpoint.clone(),

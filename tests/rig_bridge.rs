@@ -36,6 +36,7 @@ fn a_remote_controller_needs_the_feature_and_a_well_formed_endpoint() {
 mod linked {
     #![allow(clippy::panic)] // a test fails by panicking
     use super::*;
+    use common::procfs::{children_of, cmdline_of, sched_of};
     use std::process::{Child, Stdio};
     use std::time::{Duration, Instant};
     use supervisor::record::TickRecord;
@@ -188,6 +189,68 @@ mod linked {
         assert_eq!(controller["bridge"]["link_round_trip_us"]["count"], 1000);
         for d in remote_domains(&log) {
             assert_no_stale_resources(&d);
+        }
+    }
+
+    /// The stand-in carries every sample of the loop on the simulation host: it takes the
+    /// controller's real-time scheduling even for a controller that is not helirig's own.
+    #[test]
+    fn the_stand_in_of_a_python_controller_takes_the_controllers_scheduling() {
+        let Some(py) = common::python::python() else {
+            return;
+        };
+        let dir = scratch("bridge-sched");
+        let endpoint = format!("tcp/127.0.0.1:{}", port(3));
+        let bridge = RemoteBridge::start(&endpoint, &dir.join("remote.log"));
+        let scen = common::python::scenario(
+            &dir,
+            "py.toml",
+            &[("pylqi", common::python::python_lqi(&dir, &py))],
+        );
+        let files = RunFiles::new(&dir, "bridge-sched");
+        let scen = scen.to_str().expect("utf-8");
+        let args = files.run_args(&[
+            "--scenario",
+            scen,
+            "--controller",
+            "pylqi",
+            "--duration",
+            "4",
+            "--remote-controller",
+            &endpoint,
+        ]);
+        let rig = helirig_command(&args)
+            .env("PYTHONPATH", common::python::repo("python"))
+            .stdout(Stdio::null())
+            .spawn()
+            .expect("rig starts");
+        wait_for_recording(&files.record);
+        let stand_in = children_of(rig.id())
+            .into_iter()
+            .find(|pid| cmdline_of(*pid).iter().any(|a| a == "--connect"))
+            .expect("the stand-in is a child of the supervisor while the run flies");
+        let sched = sched_of(stand_in, stand_in).expect("its /proc/PID/sched");
+        let out = rig.wait_with_output().expect("rig ends");
+        drop(bridge);
+        assert!(out.status.success(), "{}", text(&out));
+        let s = summary(&files.summary);
+        let plant = s["nodes"]
+            .as_array()
+            .and_then(|n| n.iter().find(|n| n["node"] == "plant"))
+            .expect("the plant's report");
+        // The plant is asked for what the controller is; the kernel's word on the stand-in
+        // must match what the plant got (SCHED_FIFO 50 here as root, SCHED_OTHER without).
+        match plant["realtime"]["policy"].as_str() {
+            Some("fifo") => {
+                let priority = plant["realtime"]["priority"].as_i64().expect("priority");
+                assert_eq!(sched, (1, 99 - priority), "stand-in pid {stand_in}");
+            }
+            other => {
+                println!(
+                    "no real-time scheduling here ({other:?}): the stand-in runs at normal priority"
+                );
+                assert_eq!(sched.0, 0, "stand-in pid {stand_in}");
+            }
         }
     }
 

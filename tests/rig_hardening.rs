@@ -6,6 +6,7 @@
 
 mod common;
 
+use common::procfs::{children_of, nul_separated};
 use common::{RunFiles, helirig, helirig_command, scratch, shared_memory_of, text};
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
@@ -17,36 +18,6 @@ fn is_root() -> bool {
         s.lines()
             .any(|l| l.starts_with("Uid:") && l.split_whitespace().nth(2) == Some("0"))
     })
-}
-
-/// Pids of the live processes whose parent is `parent`.
-fn children_of(parent: u32) -> Vec<u32> {
-    let Ok(d) = std::fs::read_dir("/proc") else {
-        return Vec::new();
-    };
-    d.filter_map(|e| e.ok()?.file_name().into_string().ok()?.parse::<u32>().ok())
-        .filter(|pid| {
-            std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|s| {
-                // Fields after the parenthesized command: state, ppid, ...
-                s.rsplit(')')
-                    .next()
-                    .and_then(|rest| rest.split_whitespace().nth(1))
-                    .and_then(|p| p.parse::<u32>().ok())
-                    == Some(parent)
-            })
-        })
-        .collect()
-}
-
-fn nul_separated(path: &str) -> Vec<String> {
-    std::fs::read(path)
-        .map(|b| {
-            b.split(|c| *c == 0)
-                .filter(|s| !s.is_empty())
-                .map(|s| String::from_utf8_lossy(s).into_owned())
-                .collect()
-        })
-        .unwrap_or_default()
 }
 
 /// A real-time run of 20 s with its own registry, once its ticks flow.

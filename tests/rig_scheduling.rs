@@ -4,37 +4,11 @@
 
 mod common;
 
+use common::procfs::{children_of, sched_of};
 use common::{RunFiles, helirig_command_rerun, scratch, summary, text};
 use std::collections::HashMap;
 use std::path::Path;
 use std::process::Command;
-
-/// `policy` and `prio` of `/proc/<pid>/task/<tid>/sched` (kernel prio: 99 − rt priority for
-/// SCHED_FIFO, 120 + nice for SCHED_OTHER).
-fn sched_of(pid: u32, tid: u32) -> Option<(i64, i64)> {
-    let text = std::fs::read_to_string(format!("/proc/{pid}/task/{tid}/sched")).ok()?;
-    let field = |name: &str| {
-        text.lines()
-            .find(|l| l.split(':').next().is_some_and(|k| k.trim() == name))
-            .and_then(|l| l.split(':').nth(1)?.trim().parse().ok())
-    };
-    Some((field("policy")?, field("prio")?))
-}
-
-/// The processes whose parent is `parent` (from `/proc/*/stat`).
-fn children_of(parent: u32) -> Vec<u32> {
-    let Ok(dir) = std::fs::read_dir("/proc") else {
-        return Vec::new();
-    };
-    dir.filter_map(|e| e.ok()?.file_name().to_str()?.parse::<u32>().ok())
-        .filter(|pid| {
-            std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|s| {
-                let rest = s.rsplit_once(") ").map_or("", |(_, r)| r);
-                rest.split_whitespace().nth(1) == Some(parent.to_string().as_str())
-            })
-        })
-        .collect()
-}
 
 #[test]
 fn the_summary_says_what_the_kernel_shows_for_every_process() {

@@ -1,6 +1,7 @@
 //! Helpers shared by the end-to-end tests: run the real binary in a scratch directory.
 #![allow(dead_code)]
 
+pub mod procfs;
 pub mod python;
 
 use std::path::PathBuf;

@@ -128,6 +128,11 @@ pub(crate) fn spawn_controller(
                 Program::Helirig => bridge::launch::HELIRIG_ARG.to_owned(),
                 Program::Path(p) => p,
             };
+            // The stand-in carries the loop's samples: it takes the controller's scheduling
+            // whatever the controller is (an external one is not told its own).
+            let realtime =
+                opts.realtime
+                    .node_request("controller", &opts.inherited_cpus, opts.lockstep);
             let mut outer: Vec<String> = vec![
                 "bridge".into(),
                 "--connect".into(),
@@ -138,6 +143,8 @@ pub(crate) fn spawn_controller(
                 name.clone(),
                 "--spin-us".into(),
                 spin.as_micros().to_string(),
+                "--realtime".into(),
+                serde_json::to_string(&realtime).unwrap_or_default(),
                 "--".into(),
                 inner,
             ];
