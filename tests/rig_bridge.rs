@@ -105,6 +105,26 @@ mod linked {
         }
     }
 
+    /// The summary's entry of the first node whose `field` is `value`.
+    fn node_entry<'a>(
+        summary: &'a serde_json::Value,
+        field: &str,
+        value: &str,
+        what: &str,
+    ) -> &'a serde_json::Value {
+        summary["nodes"]
+            .as_array()
+            .and_then(|n| n.iter().find(|n| n[field] == value))
+            .unwrap_or_else(|| panic!("{what}: no node with {field} = {value} in {summary}"))
+    }
+
+    /// The helix scenario in `dir` with `examples/python/lqi.py` as the controller `pylqi`.
+    fn python_lqi_scenario(dir: &std::path::Path, python: &str) -> String {
+        let lqi = common::python::python_lqi(dir, python);
+        let scen = common::python::scenario(dir, "py.toml", &[("pylqi", lqi)]);
+        scen.to_str().expect("utf-8").to_owned()
+    }
+
     fn fly(
         dir: &std::path::Path,
         name: &str,
@@ -136,10 +156,12 @@ mod linked {
         assert_eq!(local.len(), 6000);
         assert_same_records(&bridged, &local, "the bridge changes no sample");
         assert_eq!(bridged_s["rms_error"], local_s["rms_error"]);
-        let controller = bridged_s["nodes"]
-            .as_array()
-            .and_then(|n| n.iter().find(|n| n["node"] == "controller-1"))
-            .expect("the controller's report came back over the link");
+        let controller = node_entry(
+            &bridged_s,
+            "node",
+            "controller-1",
+            "the controller's report came back over the link",
+        );
         let bridge = &controller["bridge"];
         assert_eq!(bridge["endpoint"], endpoint.as_str());
         assert_eq!(bridge["link_round_trip_us"]["count"], 6000, "{bridge}");
@@ -161,15 +183,10 @@ mod linked {
         let endpoint = format!("tcp/127.0.0.1:{}", port(2));
         let log = dir.join("remote.log");
         let bridge = RemoteBridge::start(&endpoint, &log);
-        let scen = common::python::scenario(
-            &dir,
-            "py.toml",
-            &[("pylqi", common::python::python_lqi(&dir, &py))],
-        );
-        let scen = scen.to_str().expect("utf-8");
+        let scen = python_lqi_scenario(&dir, &py);
         let args = [
             "--scenario",
-            scen,
+            &scen,
             "--controller",
             "pylqi",
             "--duration",
@@ -182,10 +199,12 @@ mod linked {
         assert_eq!(local.len(), 1000);
         assert_same_records(&bridged, &local, "the same Python, the same records");
         assert_eq!(bridged_s["controller"], local_s["controller"]);
-        let controller = bridged_s["nodes"]
-            .as_array()
-            .and_then(|n| n.iter().find(|n| n["kind"] == "python"))
-            .expect("the Python controller's report came back over the link");
+        let controller = node_entry(
+            &bridged_s,
+            "kind",
+            "python",
+            "the Python controller's report came back over the link",
+        );
         assert_eq!(controller["bridge"]["link_round_trip_us"]["count"], 1000);
         for d in remote_domains(&log) {
             assert_no_stale_resources(&d);
@@ -202,16 +221,11 @@ mod linked {
         let dir = scratch("bridge-sched");
         let endpoint = format!("tcp/127.0.0.1:{}", port(3));
         let bridge = RemoteBridge::start(&endpoint, &dir.join("remote.log"));
-        let scen = common::python::scenario(
-            &dir,
-            "py.toml",
-            &[("pylqi", common::python::python_lqi(&dir, &py))],
-        );
+        let scen = python_lqi_scenario(&dir, &py);
         let files = RunFiles::new(&dir, "bridge-sched");
-        let scen = scen.to_str().expect("utf-8");
         let args = files.run_args(&[
             "--scenario",
-            scen,
+            &scen,
             "--controller",
             "pylqi",
             "--duration",
@@ -234,10 +248,7 @@ mod linked {
         drop(bridge);
         assert!(out.status.success(), "{}", text(&out));
         let s = summary(&files.summary);
-        let plant = s["nodes"]
-            .as_array()
-            .and_then(|n| n.iter().find(|n| n["node"] == "plant"))
-            .expect("the plant's report");
+        let plant = node_entry(&s, "node", "plant", "the plant's report");
         // The plant is asked for what the controller is; the kernel's word on the stand-in
         // must match what the plant got (SCHED_FIFO 50 here as root, SCHED_OTHER without).
         match plant["realtime"]["policy"].as_str() {

@@ -78,16 +78,22 @@ pub(crate) fn node_args(
     config_json: &str,
     spin: Duration,
 ) -> Vec<String> {
+    // `node ROLE --run ID` first: the run's processes are found by that prefix (pgrep -f).
+    let mut args = vec!["node".into(), role.into()];
+    args.extend(loop_args(role, opts, spin));
+    args.extend(["--config".into(), config_json.into()]);
+    args
+}
+
+/// What every process that takes part in the loop for `role` is told: the run, its wake
+/// policy and the real-time scheduling to take (a node, or the stand-in of a bridged one).
+fn loop_args(role: &str, opts: &RigOptions, spin: Duration) -> [String; 6] {
     let realtime = opts
         .realtime
         .node_request(role, &opts.inherited_cpus, opts.lockstep);
-    vec![
-        "node".into(),
-        role.into(),
+    [
         "--run".into(),
         opts.run.to_arg(),
-        "--config".into(),
-        config_json.into(),
         "--spin-us".into(),
         spin.as_micros().to_string(),
         "--realtime".into(),
@@ -123,40 +129,45 @@ pub(crate) fn spawn_controller(
     };
     let (program, args) = match &opts.remote_controller {
         None => (program, args),
-        Some(endpoint) => {
-            let inner = match program {
-                Program::Helirig => bridge::launch::HELIRIG_ARG.to_owned(),
-                Program::Path(p) => p,
-            };
-            // The stand-in carries the loop's samples: it takes the controller's scheduling
-            // whatever the controller is (an external one is not told its own).
-            let realtime =
-                opts.realtime
-                    .node_request("controller", &opts.inherited_cpus, opts.lockstep);
-            let mut outer: Vec<String> = vec![
-                "bridge".into(),
-                "--connect".into(),
-                endpoint.clone(),
-                "--run".into(),
-                opts.run.to_arg(),
-                "--name".into(),
-                name.clone(),
-                "--spin-us".into(),
-                spin.as_micros().to_string(),
-                "--realtime".into(),
-                serde_json::to_string(&realtime).unwrap_or_default(),
-                "--".into(),
-                inner,
-            ];
-            outer.extend(args);
-            (Program::Helirig, outer)
-        }
+        Some(endpoint) => (
+            Program::Helirig,
+            stand_in_args(endpoint, &name, program, args, opts, spin),
+        ),
     };
     let exe = match &program {
         Program::Helirig => opts.exe.clone(),
         Program::Path(p) => p.into(),
     };
     process::spawn_with_env(&exe, &name, &args, opts.run_token, env).map_err(spawn_err)
+}
+
+/// The arguments of the bridge's stand-in (`helirig bridge --connect …`) for controller
+/// `name`, whose own command on the remote host is `program` with `args`. The stand-in carries
+/// the loop's samples: it takes the controller's scheduling whatever the controller is (an
+/// external one is not told its own).
+fn stand_in_args(
+    endpoint: &str,
+    name: &str,
+    program: Program,
+    args: Vec<String>,
+    opts: &RigOptions,
+    spin: Duration,
+) -> Vec<String> {
+    let mut outer: Vec<String> = vec![
+        "bridge".into(),
+        "--connect".into(),
+        endpoint.into(),
+        "--name".into(),
+        name.into(),
+    ];
+    outer.extend(loop_args("controller", opts, spin));
+    outer.push("--".into());
+    outer.push(match program {
+        Program::Helirig => bridge::launch::HELIRIG_ARG.to_owned(),
+        Program::Path(p) => p,
+    });
+    outer.extend(args);
+    outer
 }
 
 /// The program and arguments of a controller process as run on this host: helirig's own
