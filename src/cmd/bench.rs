@@ -44,6 +44,10 @@ pub(crate) struct BenchArgs {
     /// loopback Zenoh link, beside the local one (needs the `zenoh` feature).
     #[arg(long)]
     remote: bool,
+    /// Also fly each real-time run with the safety net (warm fallback, monitor), right after
+    /// the same run without it: its cost side by side.
+    #[arg(long)]
+    safety: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -65,6 +69,7 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
             SchedulingArg::Other => Scheduling::Other,
         },
         remote: args.remote,
+        safety: args.safety,
     };
     if args.remote {
         crate::cmd::bridge::check_remote(Some("tcp/127.0.0.1:7447"))?;

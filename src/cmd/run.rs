@@ -44,6 +44,10 @@ pub(crate) struct RunArgs {
     /// Do not read stdin for keys (1-5 swap to lqi, lqgi, h2, hinf, mixed; q stops).
     #[arg(long)]
     no_keys: bool,
+    /// Fly with the safety net: the envelope monitor and a warm fallback controller (the
+    /// scenario's `[safety]`, or its defaults: fallback LQI; docs/swaps-and-faults.md).
+    #[arg(long)]
+    safety: bool,
     #[command(flatten)]
     realtime: crate::cli::scheduling::RealtimeArgs,
     /// Run every controller on another host, behind `helirig bridge --remote --listen
@@ -67,8 +71,9 @@ pub(crate) fn run(args: &RunArgs) -> Result<()> {
         RigOutput::Event {
             sim_time_s,
             tick,
+            kind,
             text,
-        } => viz.event(sim_time_s, tick, text),
+        } => viz.event(sim_time_s, tick, kind, text),
     });
     // The stream is finished however the flight ended, so the `.rrd` is complete.
     let viz = viz.finish();
@@ -136,6 +141,9 @@ fn request(args: &RunArgs) -> Result<RunRequest> {
     }
     if args.no_bumpless {
         config.controller.bumpless = false;
+    }
+    if args.safety && config.safety.is_none() {
+        config.safety = Some(scenario::safety::SafetySettings::default());
     }
     args.realtime.apply(&mut config)?;
     if let Some(endpoint) = &args.remote_controller {

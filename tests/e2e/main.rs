@@ -19,6 +19,7 @@ mod rig_lockstep;
 mod rig_python;
 mod rig_python_swap;
 mod rig_realtime;
+mod rig_safety;
 mod rig_scheduling;
 mod rig_swap;
 mod rig_weather;

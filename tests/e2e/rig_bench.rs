@@ -76,6 +76,60 @@ fn bench_reports_every_part_of_the_budget() {
     assert_eq!(busy_processes(), 0, "the load is stopped with the bench");
 }
 
+#[test]
+fn bench_flies_the_safety_net_right_after_the_same_run_without_it() {
+    let _machine = crate::common::shared();
+    let out = helirig(&[
+        "bench",
+        "--json",
+        "--lockstep-s",
+        "1",
+        "--real-time-s",
+        "1",
+        "--design-repeats",
+        "1",
+        "--scheduling",
+        "other",
+        "--safety",
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let parts = r["real_time"].as_array().expect("real-time runs");
+    let nets: Vec<bool> = parts
+        .iter()
+        .map(|p| p["safety_net"].as_bool().expect("safety_net"))
+        .collect();
+    assert_eq!(
+        nets,
+        [false, true],
+        "the plain run, then the same with the net: {r}"
+    );
+    for part in parts {
+        assert_eq!(part["ticks"], 100, "{part}");
+        assert!(part["loop_latency_us"]["p50"].as_f64().expect("p50") > 0.0);
+    }
+    // The text report puts the two side by side as a ratio.
+    let out = helirig(&[
+        "bench",
+        "--lockstep-s",
+        "1",
+        "--real-time-s",
+        "1",
+        "--design-repeats",
+        "1",
+        "--scheduling",
+        "other",
+        "--safety",
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        report.contains("with the safety net (warm fallback)")
+            && report.contains("the safety net's cost: loop latency p50"),
+        "{report}"
+    );
+}
+
 /// How many `helirig busy` processes run on this machine.
 fn busy_processes() -> usize {
     let exe = env!("CARGO_BIN_EXE_helirig");

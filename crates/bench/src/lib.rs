@@ -41,6 +41,9 @@ pub struct BenchPlan {
     /// Also fly each real-time run with the controller behind `helirig bridge` over a
     /// loopback Zenoh link (the binary needs the `zenoh` feature).
     pub remote: bool,
+    /// Also fly each real-time run with the safety net (its warm fallback and the monitor,
+    /// `[safety]` defaults), right after the same run without it.
+    pub safety: bool,
 }
 
 impl Default for BenchPlan {
@@ -52,6 +55,7 @@ impl Default for BenchPlan {
             load: 0,
             scheduling: Scheduling::Both,
             remote: false,
+            safety: false,
         }
     }
 }
@@ -78,6 +82,8 @@ pub struct RealTimePart {
     pub scheduling: SchedulingSummary,
     /// The controller ran behind the bridge: its link's figures.
     pub bridge: Option<wire::remote::BridgeReport>,
+    /// The run flew with the safety net (a warm fallback controller and the monitor).
+    pub safety_net: bool,
 }
 
 /// One design's time.
@@ -209,6 +215,11 @@ fn real_time_parts(req: &RunRequest, plan: BenchPlan) -> Result<Vec<RealTimePart
         let mut r = req.clone();
         r.config.realtime.enabled = on && req.config.realtime.enabled;
         parts.push(part(launch::run(&r)?.summary));
+        if plan.safety {
+            let mut net = r.clone();
+            net.config.safety = Some(scenario::safety::SafetySettings::default());
+            parts.push(part(launch::run(&net)?.summary));
+        }
         if let Some(bridge) = &remote {
             r.config.controller.remote = Some(bridge.endpoint.clone());
             parts.push(part(launch::run(&r)?.summary));
@@ -231,6 +242,7 @@ fn part(s: supervisor::summary::RunSummary) -> RealTimePart {
         hop_latency_us: s.hop_latency_us,
         tick_jitter_us: s.tick_jitter_us,
         deadline_misses: s.deadline_misses,
+        safety_net: s.safety.is_some(),
         scheduling: s.scheduling,
         bridge: s.bridge,
     }
@@ -288,8 +300,18 @@ pub fn text(r: &BenchReport) -> String {
         r.load,
         r.kernel.describe(),
     ));
-    for p in &r.real_time {
+    for (i, p) in r.real_time.iter().enumerate() {
         out.push_str(&part_text(p));
+        // The safety net's run follows the same run without it: the cost, side by side.
+        if p.safety_net
+            && let Some(plain) = i.checked_sub(1).and_then(|j| r.real_time.get(j))
+        {
+            out.push_str(&format!(
+                "    the safety net's cost: loop latency p50 {:.3}×, p99 {:.3}× the run without it\n",
+                p.loop_latency_us.p50 / plain.loop_latency_us.p50,
+                p.loop_latency_us.p99 / plain.loop_latency_us.p99,
+            ));
+        }
     }
     out
 }
@@ -301,6 +323,11 @@ fn part_text(p: &RealTimePart) -> String {
         &p.tick_jitter_us,
         &p.scheduling.clock_thread,
     );
+    let net = if p.safety_net {
+        ", with the safety net (warm fallback)"
+    } else {
+        ""
+    };
     let asked = match (p.rt_requested, &p.bridge) {
         (true, None) => "real-time scheduling".to_owned(),
         (false, None) => "normal priority (--no-rt)".to_owned(),
@@ -323,7 +350,7 @@ fn part_text(p: &RealTimePart) -> String {
         )
     });
     let text = format!(
-        "  {asked}, {} ticks: {}\n\
+        "  {asked}{net}, {} ticks: {}\n\
          \x20   loop latency p50 {:.1}  p99 {:.1}  max {:.1} us\n\
          \x20   one hop, tick → plant     p50 {:.1}  p99 {:.1} us\n\
          \x20   one hop, command → plant  p50 {:.1}  p99 {:.1} us\n\

@@ -7,10 +7,29 @@
 //! every step so that its output matches the input the plant applied last
 //! ([`DiscreteController::initialize_bumpless`], with `Truth::applied_u_rad`). Its first active
 //! output therefore continues the old controller's input instead of jumping.
+//!
+//! The state alone cannot always match it: a design with fewer states than inputs (the LQI's
+//! three integrators for four inputs) leaves a least-squares residual, large when the loop it
+//! takes over is far from its own equilibrium (a fallback taking over a flight that is flying
+//! away). So the residual of the first active tick is carried as an output offset that decays
+//! with [`TAKEOVER_DECAY_S`]: the first active command equals the input applied last, and the
+//! design's own output takes over within a few tenths of a second.
 
 use crate::runtime::{DiscreteController, Feedback, MeasurementHold};
 use nalgebra::DVector;
 use wire::{Command, Estimate, Measurement, N_INPUTS, SampleHeader, Tick, Truth};
+
+/// Time constant of the takeover offset's decay, s: short against the loop's slowest tracking
+/// mode (seconds), long against a tick (10 ms), so the first ticks after a takeover change the
+/// input by about a tenth of the residual each.
+pub const TAKEOVER_DECAY_S: f64 = 0.1;
+
+/// The output offset a takeover carries: the first active tick's residual and its sim time.
+#[derive(Debug, Clone, PartialEq)]
+struct Takeover {
+    offset_rad: [f64; N_INPUTS],
+    t0_s: f64,
+}
 
 /// What the controller counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -41,6 +60,7 @@ pub struct ControllerNode {
     active_at: Option<(u64, u32)>,
     applied: Option<(u64, [f64; N_INPUTS])>,
     hold: MeasurementHold,
+    takeover: Option<Takeover>,
 }
 
 impl ControllerNode {
@@ -59,6 +79,7 @@ impl ControllerNode {
             active_at: None,
             applied: None,
             hold: MeasurementHold::default(),
+            takeover: None,
         }
     }
 
@@ -172,19 +193,43 @@ impl ControllerNode {
         }
         let out = self.controller.step(&e);
         self.last_tick = Some(k);
-        if self.active_at == Some((k, self.id)) {
-            self.was_active = true;
-        }
-        self.counters.commands += 1;
         let mut u = [0.0; N_INPUTS];
         let mut demand = [0.0; N_INPUTS];
         for i in 0..N_INPUTS {
             u[i] = out.u_rad.get(i).copied().unwrap_or(0.0);
             demand[i] = out.unsaturated_rad.get(i).copied().unwrap_or(0.0);
         }
+        if self.active_at == Some((k, self.id)) {
+            if let (true, Some(u_last)) = (tracking, applied) {
+                self.takeover = Some(Takeover {
+                    offset_rad: std::array::from_fn(|i| u_last[i] - u[i]),
+                    t0_s: t_s,
+                });
+            }
+            self.was_active = true;
+        }
+        self.apply_takeover(t_s, &mut u, &mut demand);
+        self.counters.commands += 1;
         let mut c = Command::new(SampleHeader::new(k, t_s, self.run_token), self.id, u);
         c.demand_rad = demand;
         c.internal_state_norm = self.controller.state_norm();
         Some(c)
+    }
+
+    /// Adds the decaying takeover offset at sim time `t_s` (and forgets it once negligible).
+    fn apply_takeover(&mut self, t_s: f64, u: &mut [f64; N_INPUTS], demand: &mut [f64; N_INPUTS]) {
+        let Some(t) = &self.takeover else {
+            return;
+        };
+        let weight = (-(t_s - t.t0_s).max(0.0) / TAKEOVER_DECAY_S).exp();
+        if weight < 1e-9 {
+            self.takeover = None;
+            return;
+        }
+        let limit = self.controller.limit_rad();
+        for i in 0..N_INPUTS {
+            demand[i] += t.offset_rad[i] * weight;
+            u[i] = (u[i] + t.offset_rad[i] * weight).clamp(-limit, limit);
+        }
     }
 }

@@ -172,6 +172,11 @@ impl DiscreteController {
         (&self.form.cc * &self.x_c + &self.form.dc * e - u_last_rad).norm()
     }
 
+    /// The symmetric input limit its outputs are clamped to, rad.
+    pub fn limit_rad(&self) -> f64 {
+        self.limit_rad
+    }
+
     /// Euclidean norm of the controller state (reported in each `Command`).
     pub fn state_norm(&self) -> f64 {
         self.x_c.norm()

@@ -1,9 +1,28 @@
 //! One tick of a run as recorded ([`TickRecord`]: what the loop saw and did), and the
 //! `--record` file that holds a run's ticks ([`file`](mod@file): its writer and its public
 //! reader). The in-process loop produces records directly; the multi-process supervisor
-//! assembles them from the samples it subscribes to.
+//! assembles them from the samples it subscribes to. [`EventKind`] names what its events are.
 
 pub mod file;
+
+/// What kind of thing happened in a run, for whoever shows its events (the supervisor hands
+/// them out; the Rerun stream puts the safety net's on an entity of its own).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// The run started or stopped.
+    Run,
+    /// A swap started, happened or was refused.
+    Swap,
+    /// A fault was injected.
+    Fault,
+    /// A node died, or was restarted.
+    Death,
+    /// The safety net: its fallback started, or it tripped.
+    Safety,
+    /// Anything else (a key pressed).
+    Note,
+}
 
 use serde::{Deserialize, Serialize};
 

@@ -75,6 +75,9 @@ pub struct RunConfig {
     /// The sensors (scenario `[sensor.*]`; default ideal).
     #[serde(default)]
     pub sensors: SensorBankSettings,
+    /// The safety net (scenario `[safety]`, or `run --safety`; default none).
+    #[serde(default)]
+    pub safety: Option<crate::safety::SafetySettings>,
 }
 
 impl RunConfig {
@@ -104,6 +107,7 @@ impl RunConfig {
                 .unwrap_or_default(),
             servos: s.servo.clone(),
             sensors: s.sensor.clone(),
+            safety: s.safety.as_ref().map(|x| x.get_ref().clone()),
         }
     }
 

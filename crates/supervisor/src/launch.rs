@@ -186,6 +186,7 @@ impl Launch {
         };
         let start = format!("start: controller {}", self.label.controller);
         out(RigOutput::Event {
+            kind: rig::EventKind::Run,
             sim_time_s: 0.0,
             tick: 0,
             text: &start,
@@ -202,6 +203,7 @@ impl Launch {
             .map_or((0.0, 0), |r| (r.sim_time_s, r.tick));
         let stop = format!("stop: {} ticks", outcome.stats.ticks());
         out(RigOutput::Event {
+            kind: rig::EventKind::Run,
             sim_time_s: t,
             tick: k,
             text: &stop,

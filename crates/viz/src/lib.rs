@@ -130,6 +130,7 @@ enum Msg {
     Event {
         sim_time_s: f64,
         tick: u64,
+        kind: record::EventKind,
         text: String,
     },
     Finish {
@@ -224,12 +225,14 @@ impl Viz {
         }
     }
 
-    /// A text entry on `events` at (`sim_time_s`, `tick`): start, swap, fault, restart, stop.
-    /// Never blocks; a full queue drops it (counted).
-    pub fn event(&mut self, sim_time_s: f64, tick: u64, text: &str) {
+    /// A text entry at (`sim_time_s`, `tick`): on `events/safety` for the safety net's,
+    /// on `events` for the others (start, swap, fault, restart, stop); faults, deaths and the
+    /// safety net's at warning level. Never blocks; a full queue drops it (counted).
+    pub fn event(&mut self, sim_time_s: f64, tick: u64, kind: record::EventKind, text: &str) {
         self.offer(Msg::Event {
             sim_time_s,
             tick,
+            kind,
             text: text.to_owned(),
         });
     }

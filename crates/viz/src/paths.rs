@@ -18,6 +18,9 @@ pub const VEHICLE_PATH: &str = "world/vehicle/path";
 pub const VEHICLE: &str = "world/vehicle";
 /// Run events: start, swap, fault, restart, stop.
 pub const EVENTS: &str = "events";
+/// The safety net's events (under [`EVENTS`], so the events pane shows them too): its warm
+/// fallback started, a trip with its limit, value and tick. Only in runs with a safety net.
+pub const SAFETY_EVENTS: &str = "events/safety";
 
 /// Velocity axes, in [`record::TickRecord`] order.
 pub(crate) const AXES: [&str; 3] = ["u", "v", "w"];

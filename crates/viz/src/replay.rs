@@ -39,6 +39,7 @@ pub fn replay(
                     viz.event(
                         r.sim_time_s,
                         r.tick,
+                        record::EventKind::Run,
                         &format!("start (replay of {})", file.display()),
                     );
                     first = false;
@@ -55,6 +56,6 @@ pub fn replay(
         Some(c) => format!("stop: {count} ticks replayed, the file is {c}"),
         None => format!("stop: {count} ticks replayed"),
     };
-    viz.event(last.0, last.1, &end);
+    viz.event(last.0, last.1, record::EventKind::Run, &end);
     Ok((viz.finish()?, cut))
 }

@@ -239,18 +239,24 @@ impl Writer {
         &mut self,
         sim_time_s: f64,
         tick: u64,
+        kind: record::EventKind,
         text: &str,
     ) -> Result<(), RecordingStreamError> {
+        use record::EventKind;
         // Not a flush of the batch: an event has its own time stamps, and a flush here put a
         // burst of encoding on the tick of every swap and fault.
         self.time(tick, sim_time_s);
-        let level = if text.starts_with("fault") || text.starts_with("restart") {
-            rerun::TextLogLevel::WARN
+        let level = match kind {
+            EventKind::Fault | EventKind::Death | EventKind::Safety => rerun::TextLogLevel::WARN,
+            EventKind::Run | EventKind::Swap | EventKind::Note => rerun::TextLogLevel::INFO,
+        };
+        let path = if kind == EventKind::Safety {
+            paths::SAFETY_EVENTS
         } else {
-            rerun::TextLogLevel::INFO
+            paths::EVENTS
         };
         self.rec
-            .log(paths::EVENTS, &rerun::TextLog::new(text).with_level(level))
+            .log(path, &rerun::TextLog::new(text).with_level(level))
     }
 
     fn finish(&mut self, dropped: u64) -> Result<(), RecordingStreamError> {
@@ -299,8 +305,9 @@ pub(super) fn run(opened: Opened, rx: &Receiver<Msg>) -> Result<VizReport, VizEr
             Ok(Msg::Event {
                 sim_time_s,
                 tick,
+                kind,
                 text,
-            }) => w.event(sim_time_s, tick, &text),
+            }) => w.event(sim_time_s, tick, kind, &text),
             Ok(Msg::Finish { dropped: d }) => {
                 dropped = d;
                 break Ok(());

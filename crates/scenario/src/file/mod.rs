@@ -6,6 +6,7 @@ pub use validate::endpoint_problem;
 
 use crate::controllers::NamedController;
 use crate::guidance::GuidanceSettings;
+use crate::safety::SafetySettings;
 use crate::schedule::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::trajectory::Reference;
 use atmosphere::AtmosphereSettings;
@@ -100,6 +101,10 @@ pub struct Scenario {
     /// Default: ideal (the true value plus the run's white noise).
     #[serde(default)]
     pub sensor: SensorBankSettings,
+    /// The safety net (`[safety]`: the envelope's limits, the warm fallback, the policy).
+    /// Absent: none.
+    #[serde(default)]
+    pub safety: Option<Spanned<SafetySettings>>,
 }
 
 fn default_realtime() -> Spanned<RealtimeSettings> {

@@ -179,6 +179,11 @@ impl Scenario {
                 return Err(problem(&key, table_span(text, &section), e.to_string()));
             }
         }
+        if let Some(safety) = &self.safety
+            && let Some((field, message)) = safety.get_ref().problem()
+        {
+            return Err(problem(&format!("safety.{field}"), safety.span(), message));
+        }
         let sensors = [
             ("u", &self.sensor.u),
             ("v", &self.sensor.v),

@@ -229,3 +229,39 @@ fn bad_noise_and_controller_tables_are_refused_with_their_own_line() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_bad_safety_limit_names_file_line_and_field() {
+    let text = format!("{HELIX}\n[safety]\nmax_attitude_deg = -3.0\n");
+    let msg = parse_err(&text).to_string();
+    assert!(
+        msg.starts_with(&format!("bad.toml:{}:", line_of(&text, "[safety]"))),
+        "{msg}"
+    );
+    assert!(msg.contains("safety.max_attitude_deg"), "{msg}");
+    let text = format!("{HELIX}\n[safety]\nfallback = \"pid\"\n");
+    let msg = parse_err(&text).to_string();
+    assert!(
+        msg.contains(&format!("bad.toml:{}:", line_of(&text, "fallback"))),
+        "{msg}"
+    );
+    let text = format!("{HELIX}\n[safety]\nmax_atitude_deg = 20.0\n");
+    let msg = parse_err(&text).to_string();
+    assert!(msg.contains("unknown field `max_atitude_deg`"), "{msg}");
+}
+
+#[test]
+fn the_safety_defaults_apply_to_an_empty_section() {
+    let s = Scenario::parse(&format!("{HELIX}\n[safety]\n"), "ok.toml").expect("loads");
+    let config = scenario::RunConfig::from_scenario(&s);
+    assert_eq!(
+        config.safety,
+        Some(scenario::safety::SafetySettings::default())
+    );
+    let s = Scenario::parse(HELIX, "ok.toml").expect("loads");
+    assert_eq!(
+        scenario::RunConfig::from_scenario(&s).safety,
+        None,
+        "no section, no net"
+    );
+}

@@ -170,6 +170,7 @@ pub fn fly(
     let out: Mutex<Vec<Option<Flown>>> = Mutex::new(vec![None; runs.len()]);
     let error: Mutex<Option<CompareError>> = Mutex::new(None);
     let ts_s = |key: &RunKey| campaign.config(key.stage, key.controller, key.seed).ts_s;
+    let world = |key: &RunKey| key.stage.frame() == scenario::trajectory::Frame::World;
     let work = || {
         while !failed.load(Ordering::Relaxed) {
             let i = next.fetch_add(1, Ordering::Relaxed);
@@ -181,6 +182,7 @@ pub fn fly(
                             key: *key,
                             metrics: RunMetrics::of(&records, ts_s(key)),
                             trace: (key.seed_index == 0).then(|| Trace::of(&records)),
+                            safety: Some(super::safety::check(&records, ts_s(key), world(key))),
                         },
                         records: keep_records(key).then_some(records),
                     };

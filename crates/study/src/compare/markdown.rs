@@ -120,6 +120,19 @@ pub fn page(r: &Report, figures: &[String], command: &str) -> String {
             );
         }
     }
+    if let Some((header, rows)) = super::safety::table(r) {
+        let _ = writeln!(
+            out,
+            "\n## The safety net on these flights (beyond the paper)\n\nEach run's records through \
+             the envelope monitor with the default `[safety]` limits; a trip would be a false \
+             alarm. Each cell: the worst over the stage's runs / the limit.\n"
+        );
+        let _ = writeln!(out, "| {} |", header.join(" | "));
+        let _ = writeln!(out, "|{}", "---|".repeat(header.len()));
+        for row in rows {
+            let _ = writeln!(out, "| {} |", row.join(" | "));
+        }
+    }
     let _ = writeln!(out, "\n## Metrics\n");
     for d in &r.definitions {
         let _ = writeln!(out, "- `{}`: {}", d.name, d.definition);

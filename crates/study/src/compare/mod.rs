@@ -9,6 +9,7 @@ pub mod engine;
 pub mod figures;
 pub mod markdown;
 pub mod report;
+pub mod safety;
 pub mod series;
 pub mod shard;
 pub mod table;
@@ -97,6 +98,9 @@ pub struct RunResult {
     pub metrics: RunMetrics,
     /// The decimated time series, for the figures (first seed only).
     pub trace: Option<series::Trace>,
+    /// What the safety net's default envelope monitor made of it.
+    #[serde(default)]
+    pub safety: Option<safety::SafetyCheck>,
 }
 
 impl Campaign {

@@ -84,6 +84,9 @@ pub struct RunRow {
     pub controller: Kind,
     /// Metrics.
     pub metrics: RunMetrics,
+    /// The safety net's default monitor on it.
+    #[serde(default)]
+    pub safety: Option<super::safety::SafetyCheck>,
 }
 
 /// The report.
@@ -199,6 +202,7 @@ impl Report {
                     stage: r.key.stage,
                     controller: r.key.controller,
                     metrics: r.metrics.clone(),
+                    safety: r.safety.clone(),
                 })
                 .collect(),
         }

@@ -144,6 +144,17 @@ pub fn text(r: &Report) -> String {
             );
         }
     }
+    if let Some((header, rows)) = super::safety::table(r) {
+        let _ = writeln!(
+            out,
+            "\nthe safety net's default limits on these flights (worst over the runs / limit; \
+             a trip is a false alarm)"
+        );
+        for row in std::iter::once(header).chain(rows) {
+            let line: Vec<String> = row.iter().map(|c| format!("{c:<20}")).collect();
+            let _ = writeln!(out, "{}", line.join(" ").trim_end());
+        }
+    }
     out
 }
 

@@ -3,4 +3,5 @@
 //! the tick loop (`rig/`) feeds the events and carries the actions out.
 
 pub mod restart;
+pub mod safety;
 pub mod swap;

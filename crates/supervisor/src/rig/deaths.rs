@@ -8,6 +8,7 @@ use super::process::{self, NodeExit, NodeProcess};
 use super::{EXIT_GRACE, RigError, nodes};
 use crate::policy::restart::RestartAction;
 use crate::policy::swap::{SwapAction, SwapEvent};
+use crate::rig::EventKind;
 use std::time::Duration;
 use wire::Role;
 
@@ -39,19 +40,24 @@ impl Flight<'_> {
         if let Some(why) = reap_if_dead(&mut self.nodes.plant, &mut self.nodes.exits) {
             self.cleanup();
             let msg = format!("plant died at tick {k} ({why}); the run cannot go on");
-            self.event(out, k, &msg);
+            self.event(out, k, EventKind::Death, &msg);
             self.fatal = Some(msg);
             return;
         }
         if let Some(why) = reap_if_dead(&mut self.nodes.estimator, &mut self.nodes.exits) {
             self.cleanup();
-            self.event(out, k, &format!("estimator died ({why})"));
+            self.event(out, k, EventKind::Death, &format!("estimator died ({why})"));
             self.schedule_restart(Role::Estimator, k, out);
         }
         if let Some(why) = reap_if_dead(&mut self.nodes.active.process, &mut self.nodes.exits) {
             self.cleanup();
             let id = self.nodes.active.id;
-            self.event(out, k, &format!("controller-{id} died ({why})"));
+            self.event(
+                out,
+                k,
+                EventKind::Death,
+                &format!("controller-{id} died ({why})"),
+            );
             self.schedule_restart(Role::Controller, k, out);
         }
         if let Some(sw) = self.swap.as_mut()
@@ -73,7 +79,7 @@ impl Flight<'_> {
                 "{} died at tick {k} and its {attempts} restart attempt(s) are used up",
                 role.as_str()
             );
-            self.event(out, k, &msg);
+            self.event(out, k, EventKind::Death, &msg);
             self.fatal = Some(msg);
         }
     }
@@ -107,7 +113,7 @@ impl Flight<'_> {
                 _ => self.nodes.active.process = Some(process),
             }
             self.restarts.started();
-            self.event(out, k, &format!("restarted {name}"));
+            self.event(out, k, EventKind::Death, &format!("restarted {name}"));
             if self.opts.lockstep {
                 self.wait_ready_event(role, out, |f| f.nodes.any_exited())?;
             }

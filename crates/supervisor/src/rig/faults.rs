@@ -4,6 +4,7 @@
 
 use super::RigError;
 use super::flight::{Flight, Out};
+use crate::rig::EventKind;
 use scenario::schedule::{FaultEntry, FaultKind, FaultNode};
 use wire::ports::{notify, send};
 use wire::{
@@ -57,7 +58,7 @@ impl Flight<'_> {
             if let Some(p) = p {
                 let name = p.name.clone();
                 p.kill();
-                self.event(out, k, &format!("fault: SIGKILL {name}"));
+                self.event(out, k, EventKind::Fault, &format!("fault: SIGKILL {name}"));
             }
         }
         if !kills.is_empty() {

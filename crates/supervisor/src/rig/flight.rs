@@ -10,7 +10,7 @@ use super::swap::keys::Keys;
 use super::swap::service::SwapServer;
 use super::swap::{Swap, SwapOrder};
 use super::wiring::{SupervisorPorts, Wakes};
-use super::{LOCKSTEP_TICK_TIMEOUT, READY_TIMEOUT, RigError, RigOptions, RigOutput};
+use super::{EventKind, LOCKSTEP_TICK_TIMEOUT, READY_TIMEOUT, RigError, RigOptions, RigOutput};
 use crate::policy::restart::Restarts;
 use crate::summary::SwapSummary;
 use controller::runtime::Feedback;
@@ -54,6 +54,12 @@ pub(crate) struct Flight<'a> {
     pub(crate) keys: Option<Keys>,
     /// `q` was pressed: end the run as on Ctrl-C.
     pub(crate) stop_key: bool,
+    /// The standby controller (the fallback) has announced its ports.
+    pub(crate) standby_ready: bool,
+    /// The standby slot holds the controller that tripped the safety net (`offender = keep`).
+    pub(crate) standby_is_offender: bool,
+    /// Every trip of the safety net.
+    pub(crate) trips: Vec<crate::summary::TripSummary>,
 }
 
 pub(crate) type Out<'o> = &'o mut dyn FnMut(RigOutput<'_>);
@@ -120,7 +126,20 @@ impl<'a> Flight<'a> {
             lockstep_timeouts: 0,
             keys: if opts.keys { Keys::from_stdin() } else { None },
             stop_key: false,
+            standby_ready: false,
+            standby_is_offender: false,
+            trips: Vec::new(),
         };
+        let mut flight = flight;
+        let world = setup.config.reference.frame() == scenario::trajectory::Frame::World;
+        flight.intake.safety = setup.config.safety.as_ref().map(|s| {
+            crate::policy::safety::SafetyMonitor::new(
+                s,
+                setup.config.ts_s,
+                world,
+                flight.nodes.active.id,
+            )
+        });
         (flight, ticks)
     }
 }
@@ -130,9 +149,10 @@ impl Flight<'_> {
         self.setup.config.ts_s
     }
 
-    pub(crate) fn event(&self, out: Out<'_>, k: u64, text: &str) {
+    pub(crate) fn event(&self, out: Out<'_>, k: u64, kind: EventKind, text: &str) {
         crate::summary::progress::note(&format!("helirig: tick {k}: {text}"));
         out(RigOutput::Event {
+            kind,
             sim_time_s: k as f64 * self.ts(),
             tick: k,
             text,
@@ -256,6 +276,7 @@ impl Flight<'_> {
     /// then whatever never completed, and hands out what the outcome needs (its ports close
     /// here).
     pub(crate) fn finish(self, out: Out<'_>) -> Result<Finished, RigError> {
+        let safety = self.safety_summary();
         let Flight {
             mut intake,
             nodes,
@@ -281,6 +302,7 @@ impl Flight<'_> {
             fatal,
             lockstep_timeouts,
             final_controller,
+            safety,
         })
     }
 }
@@ -296,4 +318,5 @@ pub(crate) struct Finished {
     pub(crate) fatal: Option<String>,
     pub(crate) lockstep_timeouts: u64,
     pub(crate) final_controller: String,
+    pub(crate) safety: Option<crate::summary::SafetySummary>,
 }

@@ -31,6 +31,10 @@ pub(crate) struct Intake {
     /// Newest command per controller id (run token checked).
     pub(crate) last_command: HashMap<u32, Command>,
     pub(crate) run_token: u64,
+    /// The safety net's envelope monitor, fed with every record (`None`: no safety net).
+    pub(crate) safety: Option<crate::policy::safety::SafetyMonitor>,
+    /// The breach it reported, until the tick loop carries it out.
+    pub(crate) breach: Option<crate::policy::safety::Breach>,
 }
 
 impl Intake {
@@ -49,6 +53,13 @@ impl Intake {
                     .is_none_or(|old| old.header.tick <= c.header.tick);
                 if newer {
                     self.last_command.insert(c.controller_id, c);
+                }
+                if let Some(b) = self
+                    .safety
+                    .as_mut()
+                    .and_then(|m| m.check_command(c.controller_id, c.header.tick, &c.u_rad))
+                {
+                    self.breach.get_or_insert(b);
                 }
             }
             self.assembler.on_command(&c);
@@ -89,6 +100,9 @@ impl Intake {
                 if let Some(jump) = super::swap::jump_at(&pair, r.tick) {
                     self.flips.push((r.tick, jump));
                 }
+            }
+            if let Some(b) = self.safety.as_mut().and_then(|m| m.check(&r)) {
+                self.breach.get_or_insert(b);
             }
             self.timing.push(&r);
             self.stats.push(&r);

@@ -11,6 +11,7 @@ mod flight;
 mod intake;
 pub mod nodes;
 pub mod process;
+mod safety;
 pub mod swap;
 mod ticks;
 mod wiring;
@@ -108,13 +109,17 @@ impl From<scenario::SetupError> for RigError {
 
 pub use crate::summary::RigOutcome;
 
+pub use record::EventKind;
+
 /// What the flight hands out while it runs.
 #[derive(Debug, Clone, Copy)]
 pub enum RigOutput<'a> {
     /// A finished tick.
     Record(&'a TickRecord),
-    /// Something that happened (swap, fault, restart): for the Rerun `events` entity.
+    /// Something that happened (swap, fault, restart, trip): for the Rerun event entities.
     Event {
+        /// What kind.
+        kind: EventKind,
         /// Simulated time, s.
         sim_time_s: f64,
         /// Tick.
@@ -173,6 +178,8 @@ pub fn fly(
     if opts.progress && f.keys.as_ref().is_some_and(swap::keys::Keys::on_terminal) {
         eprintln!("{}", swap::keys::help(&setup.config.controllers));
     }
+    // The safety net's warm fallback is up before tick 0, in either mode.
+    f.start_fallback(0, out)?;
     let clock_rt = scheduling::ClockRun::enter(&opts.realtime, opts.lockstep, opts.progress);
     let flown = f.fly_ticks(&node, &ticks, out);
     let clock = clock_rt.leave(&opts.realtime, &opts.inherited_cpus);
@@ -202,5 +209,6 @@ pub fn fly(
         final_controller: finished.final_controller,
         clock,
         air_sigma: flown.air_sigma,
+        safety: finished.safety,
     })
 }

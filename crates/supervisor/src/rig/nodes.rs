@@ -66,6 +66,9 @@ pub(crate) struct Nodes {
     pub active: ActiveController,
     /// Controllers told to stop after a swap, until they have exited.
     pub retiring: Vec<(u32, NodeProcess)>,
+    /// The safety net's warm fallback (or, after a trip with `offender = keep`, the
+    /// controller that tripped it), commanding in shadow.
+    pub standby: Option<ActiveController>,
     /// Every node process that has ended.
     pub exits: Vec<NodeExit>,
     next_id: u32,
@@ -268,6 +271,7 @@ impl Nodes {
                 process: Some(controller),
             },
             retiring: Vec::new(),
+            standby: None,
             exits: Vec::new(),
             next_id: 2,
         })
@@ -322,6 +326,7 @@ impl Nodes {
         rest.extend(self.plant.take());
         rest.extend(self.estimator.take());
         rest.extend(self.active.process.take());
+        rest.extend(self.standby.take().and_then(|s| s.process));
         rest.extend(self.retiring.drain(..).map(|(_, p)| p));
         for p in rest {
             self.exits.push(p.reap(EXIT_GRACE));

@@ -133,6 +133,7 @@ impl Flight<'_> {
         }
         self.start_restarts(k, out)?;
         self.swap_step(k, out)?;
+        self.safety_step(k, out)?;
         self.nodes.reap_retired();
         Ok(true)
     }
@@ -150,6 +151,7 @@ impl Flight<'_> {
         let header = SampleHeader::new(k, k as f64 * cfg.ts_s, self.opts.run_token);
         let mut tick = Tick::new(header, self.nodes.active.id);
         tick.shadow_controller_id = self.shadow_id();
+        tick.fallback_controller_id = self.fallback_id();
         tick.reference_body_ftps = reference;
         tick.measurement_noise_ftps = td.noise.v_ftps;
         let n_w = td.noise.w.len().min(wire::MAX_STATES);

@@ -75,6 +75,8 @@ impl SupervisorPorts {
             latest_truth: None,
             last_command: HashMap::new(),
             run_token: opts.run_token,
+            safety: None,
+            breach: None,
         };
         let wake = |role| -> Result<WakeNotifier, WireError> {
             ports::notifier(&ports::open_wake_event(node, &names, role)?)

@@ -139,6 +139,34 @@ pub struct SwapSummary {
     pub jump_rad: Option<f64>,
 }
 
+/// The safety net of a run: every trip, and how close the flight came to each limit.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SafetySummary {
+    /// The trips, in order.
+    pub trips: Vec<TripSummary>,
+    /// The largest reading of each limit over the run (the margins to set limits by).
+    #[serde(default)]
+    pub peaks: crate::policy::safety::Peaks,
+}
+
+/// One trip of the safety net.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TripSummary {
+    /// The tick of the record that breached the envelope.
+    pub tick: u64,
+    /// Which limit (`attitude`, `velocity_error`, `position_error`, `saturation`,
+    /// `innovation`, `held_ticks`, `bad_command`).
+    pub limit: String,
+    /// The value that breached it (deg, ft/s, ft, s, NIS, ticks, rad).
+    pub value: f64,
+    /// The limit's bound.
+    pub bound: f64,
+    /// The controller that was flying (kind, declared name, or `external`).
+    pub from: String,
+    /// The fallback that took over (`none`: the run stopped).
+    pub to: String,
+}
+
 /// The air a run flew: the σ realized per axis.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct AtmosphereSummary {
@@ -261,6 +289,9 @@ pub struct RunSummary {
     /// The air flown (`None` in calm air).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub atmosphere: Option<AtmosphereSummary>,
+    /// The safety net's trips (absent: the run had none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub safety: Option<SafetySummary>,
     /// The servos.
     #[serde(default)]
     pub servos: ServoSummary,
@@ -305,6 +336,8 @@ pub struct RigOutcome {
     pub clock: scheduling::ClockReport,
     /// The σ of the air flown per axis (u, v, w ft/s, p rad/s); `None` in calm air.
     pub air_sigma: Option<[f64; 4]>,
+    /// The safety net's trips (`None`: the run had no safety net).
+    pub safety: Option<SafetySummary>,
 }
 
 /// The summary of a flown run.
@@ -361,6 +394,7 @@ pub(crate) fn summarize(
             },
             sigma_roll_radps: s[3],
         }),
+        safety: o.safety.clone(),
         servos: servo_summary(&o.stats.instruments(), config.ts_s),
         sensors: SensorSummary {
             dropouts: {

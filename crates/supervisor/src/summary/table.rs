@@ -5,6 +5,33 @@ use super::RunSummary;
 /// The end-of-run table.
 pub fn table(s: &RunSummary) -> String {
     let mut out = figures(s);
+    if let Some(safety) = &s.safety {
+        let p = &safety.peaks;
+        let trips: Vec<String> = safety
+            .trips
+            .iter()
+            .map(|t| {
+                format!(
+                    "tick {} {} {:.3} > {} ({} -> {})",
+                    t.tick, t.limit, t.value, t.bound, t.from, t.to
+                )
+            })
+            .collect();
+        out.push_str(&format!(
+            "\nsafety net           {} trip(s){}{}\n\
+             its peaks            attitude {:.1} deg  velocity error {:.2} ft/s  position error {:.2} ft  \
+             saturated {:.2} s  mean NIS {:.2}  held {} a window",
+            trips.len(),
+            if trips.is_empty() { "" } else { ": " },
+            trips.join("; "),
+            p.attitude_deg,
+            p.velocity_error_ftps,
+            p.position_error_ft,
+            p.saturated_s,
+            p.mean_nis,
+            p.held_ticks,
+        ));
+    }
     if let Some(b) = &s.bridge {
         out.push_str(&format!(
             "\nbridge, p50 / p99    link round trip {:.1} / {:.1}   remote controller {:.1} / {:.1} us \

@@ -76,3 +76,62 @@ fn controller_waits_for_reference_and_measurement_of_the_same_tick() {
     assert_eq!(c.u_rad.to_vec(), want.u_rad.as_slice().to_vec());
     assert_eq!((c.header.tick, c.controller_id), (0, 1));
 }
+
+/// A bumpless LQI shadowing a loop whose applied input is far from its own output (4 inputs,
+/// 3 integrator states: the state cannot absorb it): its first active command is the applied
+/// input exactly, and the offset decays with `TAKEOVER_DECAY_S` towards the design's own output.
+#[test]
+fn a_takeover_continues_the_applied_input_and_hands_over_to_the_design_in_a_few_tenths_of_a_second()
+{
+    let s = setup();
+    let mut node =
+        ControllerNode::new(s.controller(Kind::Lqi).expect("lqi"), 2, TOKEN).with_bumpless(true);
+    let x = [
+        4.0, -3.0, 1.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ];
+    let applied = [0.5, -0.5, 0.4, -0.3];
+    let step = |node: &mut ControllerNode, k: u64, active: u32| {
+        let mut tick = Tick::new(header(k), active);
+        tick.shadow_controller_id = 2;
+        tick.reference_body_ftps = [10.0, 0.0, 0.0];
+        node.on_tick(&tick);
+        let mut t = Truth::new(header(k), &x);
+        t.applied_u_rad = applied;
+        node.on_truth(&t);
+        node.try_command().expect("command")
+    };
+    let shadow = step(&mut node, 0, 1);
+    let mismatch = (0..4)
+        .map(|i| (shadow.u_rad[i] - applied[i]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        mismatch > 0.05,
+        "the state alone leaves a residual: {mismatch}"
+    );
+    let first = step(&mut node, 1, 2);
+    for (u, want) in first.u_rad.iter().zip(applied) {
+        assert!((u - want).abs() <= 1e-12, "{:?}", first.u_rad);
+    }
+    // From then on it flies (no more tracking); its state evolves, the offset decays as
+    // exp(−t/τ): at 1 s (10 τ) it is below 5e-5 of the residual.
+    let mut bare = s.controller(Kind::Lqi).expect("lqi");
+    let e = nalgebra::DVector::from_iterator(16, [10.0, 0.0, 0.0].into_iter().chain(x));
+    bare.initialize_bumpless(&nalgebra::DVector::from_row_slice(&applied), &e);
+    let own_first = bare.step(&e);
+    for k in 2..=101 {
+        let c = step(&mut node, k, 2);
+        let own = bare.step(&e);
+        let w = (-((k - 1) as f64 * 0.01) / controller::node::TAKEOVER_DECAY_S).exp();
+        for (i, u_last) in applied.iter().enumerate() {
+            let offset = u_last - own_first.u_rad[i];
+            let want = (own.u_rad[i] + offset * w).clamp(-bare.limit_rad(), bare.limit_rad());
+            assert!(
+                (c.u_rad[i] - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                "tick {k} input {i}"
+            );
+            if k == 101 {
+                assert!((c.u_rad[i] - own.u_rad[i]).abs() <= 1e-4 * offset.abs().max(1e-3));
+            }
+        }
+    }
+}

@@ -5,6 +5,7 @@
 use super::keys::{KeyAction, Keys};
 use super::{Origin, Swap, SwapOrder};
 use crate::policy::swap::{SwapAction, SwapEvent, SwapMachine, SwapPhase};
+use crate::rig::EventKind;
 use crate::rig::RigError;
 use crate::rig::flight::{Flight, Out};
 use crate::rig::nodes::{self, Spawn};
@@ -59,7 +60,7 @@ impl Flight<'_> {
                     }
                 }
                 KeyAction::Stop => {
-                    self.event(out, k, "q pressed: stopping");
+                    self.event(out, k, EventKind::Note, "q pressed: stopping");
                     self.stop_key = true;
                 }
                 KeyAction::Help => {
@@ -120,6 +121,7 @@ impl Flight<'_> {
         self.event(
             out,
             k,
+            EventKind::Swap,
             &format!("swap {from} -> {to} started (controller-{id})"),
         );
         self.swap = Some(Swap {
@@ -219,7 +221,7 @@ impl Flight<'_> {
     }
 
     /// Real time: takes in pending events (readiness of a starting node) without waiting.
-    fn poll_events(&mut self) -> Result<(), RigError> {
+    pub(crate) fn poll_events(&mut self) -> Result<(), RigError> {
         let seen = &mut self.ready_seen;
         self.waiter.wait_events(
             Duration::ZERO,
@@ -280,6 +282,7 @@ impl Flight<'_> {
         self.event(
             out,
             k,
+            EventKind::Swap,
             &format!("swap {} -> {to}: controller-{} active", sw.from, sw.id),
         );
         self.swaps.push(SwapSummary {
@@ -296,11 +299,16 @@ impl Flight<'_> {
         {
             s.answer(SwapResponse::new(true, k, &sw.from, &to, "ok"));
         }
-        Ok(())
+        self.safety_after_swap(k, out)
     }
 
     fn refuse(&mut self, k: u64, from: &str, to: &str, origin: Origin, reason: &str, out: Out<'_>) {
-        self.event(out, k, &format!("swap {from} -> {to} refused: {reason}"));
+        self.event(
+            out,
+            k,
+            EventKind::Swap,
+            &format!("swap {from} -> {to} refused: {reason}"),
+        );
         self.swaps.push(SwapSummary {
             tick: k,
             from: from.to_owned(),
