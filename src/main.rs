@@ -36,6 +36,8 @@ fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Node(args) => cmd::node::run(&args),
         Command::Bridge(args) => cmd::bridge::run(&args),
         Command::WireLayout => cmd::wire_layout::run(),
+        Command::RingNode(args) => cmd::ring_node::run(&args),
+        Command::LinkFloor(args) => cmd::link_floor::run(&args),
         Command::Busy => {
             scheduling::load::burn();
             Ok(())

@@ -6,9 +6,11 @@ pub(crate) mod bridge;
 pub(crate) mod clean;
 pub(crate) mod compare;
 pub(crate) mod design;
+pub(crate) mod link_floor;
 pub(crate) mod model;
 pub(crate) mod node;
 pub(crate) mod replay;
+pub(crate) mod ring_node;
 pub(crate) mod run;
 pub(crate) mod swap;
 pub(crate) mod wire_layout;
@@ -61,4 +63,11 @@ pub(crate) enum Command {
     /// Internal: compute until the parent process is gone (`helirig bench --load N`).
     #[command(hide = true)]
     Busy,
+    /// Internal: one process of the bench's lockstep floor, a ring passing a token
+    /// (`helirig bench`).
+    #[command(hide = true)]
+    RingNode(ring_node::RingNodeArgs),
+    /// Internal: the bench's bridge floor, a raw Zenoh ping-pong (`helirig bench --remote`).
+    #[command(hide = true)]
+    LinkFloor(link_floor::LinkFloorArgs),
 }

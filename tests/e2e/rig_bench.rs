@@ -40,6 +40,11 @@ fn bench_reports_every_part_of_the_budget() {
     assert!(inproc > 0.0 && lockstep > 0.0, "{r}");
     let ratio = r["lockstep_ratio"].as_f64().expect("ratio");
     assert!(((ratio - lockstep / inproc) / ratio).abs() < 1e-12, "{r}");
+    // The lockstep floor: the ring's rate, and the ratio is the two figures' quotient.
+    let ring = r["ring_laps_per_s"].as_f64().expect("ring");
+    assert!(ring > 0.0, "{r}");
+    let to_ring = r["lockstep_to_ring"].as_f64().expect("lockstep over ring");
+    assert!(((to_ring - lockstep / ring) / to_ring).abs() < 1e-12, "{r}");
     assert_eq!(r["load"], 1);
     assert!(r["kernel"]["preempt_rt"].is_boolean(), "{r}");
     let parts = r["real_time"].as_array().expect("real-time runs");
@@ -59,6 +64,21 @@ fn bench_reports_every_part_of_the_budget() {
         }
         assert!(part["loop_latency_us"]["p50"].as_f64().expect("p50") > 0.0);
         assert!(part["deadline_misses"].as_u64().is_some());
+        // The one-wake floor beside it: measured at the clock thread's policy, and the
+        // ratios are the loop latency's percentiles over the floor's.
+        let floor = &part["one_wake_floor_us"];
+        let f = |k: &str| floor[k].as_f64().expect("floor percentile");
+        assert!(
+            0.0 <= f("p50") && f("p50") <= f("p99") && f("p99") <= f("max"),
+            "{floor}"
+        );
+        for k in ["p50", "p99", "max"] {
+            let ratio = part["loop_latency_to_floor"][k].as_f64().expect("ratio");
+            let want = part["loop_latency_us"][k].as_f64().expect("latency") / f(k);
+            assert!(((ratio - want) / want).abs() < 1e-12, "{k}: {part}");
+        }
+        let clock = part["scheduling"]["processes"][0]["policy"].clone();
+        assert_eq!(part["one_wake_floor_granted"]["policy"], clock, "{part}");
         let procs = part["scheduling"]["processes"]
             .as_array()
             .expect("processes");

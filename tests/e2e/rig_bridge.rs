@@ -342,4 +342,53 @@ mod linked {
             assert_no_stale_resources(d);
         }
     }
+
+    #[test]
+    fn bench_remote_sets_the_bridged_round_trip_beside_a_raw_zenoh_ping_pong() {
+        let _machine = crate::common::shared();
+        let out = helirig(&[
+            "bench",
+            "--json",
+            "--remote",
+            "--lockstep-s",
+            "1",
+            "--real-time-s",
+            "2",
+            "--design-repeats",
+            "1",
+            "--scheduling",
+            "other",
+        ]);
+        assert!(out.status.success(), "{}", text(&out));
+        let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+        let floor = &r["link_floor"];
+        assert_eq!(floor["pings"], 200, "one ping per tick of a run: {floor}");
+        let lost = floor["lost"].as_u64().expect("lost");
+        let f = |k: &str| {
+            floor["round_trip_us"][k]
+                .as_f64()
+                .expect("floor percentile")
+        };
+        assert!(
+            0.0 < f("p50") && f("p50") <= f("p99") && f("p99") <= f("max"),
+            "{floor}"
+        );
+        assert!(lost < 200, "{floor}");
+        let parts = r["real_time"].as_array().expect("real-time runs");
+        assert_eq!(parts.len(), 2, "the local run, then the bridged one: {r}");
+        assert!(
+            parts[0]["link_round_trip_to_floor"].is_null(),
+            "{}",
+            parts[0]
+        );
+        let bridged = &parts[1];
+        let link = &bridged["bridge"]["link_round_trip_us"];
+        for k in ["p50", "p99", "max"] {
+            let want = link[k].as_f64().expect("link") / f(k);
+            let ratio = bridged["link_round_trip_to_floor"][k]
+                .as_f64()
+                .expect("ratio");
+            assert!(((ratio - want) / want).abs() < 1e-12, "{k}: {bridged}");
+        }
+    }
 }

@@ -3,15 +3,44 @@
 //! in-process loop, and real-time runs' loop latency, tick jitter and deadline misses, with and
 //! without real-time scheduling, optionally beside N busy processes (`--load N`).
 //! Numbers are reported, never judged: a benchmark is not a test.
+//!
+//! Each rig figure stands beside its floor, measured in the same sitting, with the ratio: the
+//! real-time loop latency beside the one-wake floor (`scheduling::floor`, cyclictest's method,
+//! at the clock thread's policy and priority, right before each run), the lockstep rate beside
+//! a ring of four processes passing a token through the same iceoryx2 path ([`ring`]). A
+//! virtual machine's floor moves with its host; the ratios are what characterise the rig.
+
+mod loopback;
+pub mod ring;
+mod text;
+
+pub use text::text;
 
 use controller::Kind;
 use scenario::Setup;
-use scheduling::{KernelInfo, SchedulingSummary, load::Load};
+use scheduling::{Granted, KernelInfo, SchedulingSummary, load::Load};
 use serde::Serialize;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use supervisor::inproc;
 use supervisor::launch::{self, LaunchError, RunRequest};
 use supervisor::summary::{HopLatency, Percentiles};
+
+/// Why the bench stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// A design or a run failed.
+    #[error(transparent)]
+    Launch(#[from] LaunchError),
+    /// The bridge's floor (the raw Zenoh ping-pong) failed.
+    #[error("the Zenoh floor: {0}")]
+    LinkFloor(String),
+    /// The lockstep floor's ring failed.
+    #[error("the lockstep floor: {0}")]
+    Ring(#[from] ring::RingError),
+    /// The one-wake floor's thread failed.
+    #[error("the one-wake floor: {0}")]
+    Floor(std::io::Error),
+}
 
 /// Which real-time runs the bench flies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -84,6 +113,49 @@ pub struct RealTimePart {
     pub bridge: Option<wire::remote::BridgeReport>,
     /// The run flew with the safety net (a warm fallback controller and the monitor).
     pub safety_net: bool,
+    /// The one-wake floor measured right before this run, at its clock thread's policy and
+    /// priority, over as many wakes as the run has ticks, µs.
+    pub one_wake_floor_us: Percentiles,
+    /// What the floor's thread was granted (its policy shows it matched the clock thread's).
+    pub one_wake_floor_granted: Granted,
+    /// Loop latency over the one-wake floor, per percentile.
+    pub loop_latency_to_floor: Ratios,
+    /// Behind the bridge: its link round trip over the raw Zenoh ping-pong's.
+    pub link_round_trip_to_floor: Option<Ratios>,
+}
+
+/// The bridge's floor: a raw Zenoh ping-pong over the link's configuration and the same
+/// endpoint, one ping per loop period (`helirig link-floor`, hidden; `bridge::floor`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct LinkFloor {
+    /// Round trip of one command-sized frame, µs.
+    pub round_trip_us: Percentiles,
+    /// Pings sent.
+    pub pings: usize,
+    /// Pings never echoed.
+    pub lost: usize,
+}
+
+/// A figure over its floor, per percentile.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Ratios {
+    /// p50 over p50.
+    pub p50: f64,
+    /// p99 over p99.
+    pub p99: f64,
+    /// max over max.
+    pub max: f64,
+}
+
+impl Ratios {
+    /// `figure / floor`, percentile by percentile.
+    pub fn of(figure: &Percentiles, floor: &Percentiles) -> Self {
+        Self {
+            p50: figure.p50 / floor.p50,
+            p99: figure.p99 / floor.p99,
+            max: figure.max / floor.max,
+        }
+    }
 }
 
 /// One design's time.
@@ -112,12 +184,20 @@ pub struct BenchReport {
     pub lockstep_ticks_per_s: f64,
     /// `lockstep_ticks_per_s / in_process_ticks_per_s`.
     pub lockstep_ratio: f64,
+    /// The lockstep floor: laps/s of a ring of four processes passing a token through the
+    /// loop's iceoryx2 path (a lap is four hops, as a lockstep tick is).
+    pub ring_laps_per_s: f64,
+    /// `lockstep_ticks_per_s / ring_laps_per_s`.
+    pub lockstep_to_ring: f64,
     /// The kernel (PREEMPT_RT or not, real-time throttling).
     pub kernel: KernelInfo,
     /// Busy processes that ran beside the real-time runs.
     pub load: usize,
     /// The real-time runs, in the order flown (with real-time scheduling first).
     pub real_time: Vec<RealTimePart>,
+    /// With `--remote`: the raw Zenoh ping-pong on the bridge's endpoint, measured just before
+    /// the bridge started listening there.
+    pub link_floor: Option<LinkFloor>,
 }
 
 fn time_ms(f: &mut dyn FnMut() -> Result<(), LaunchError>) -> Result<f64, LaunchError> {
@@ -146,10 +226,10 @@ fn design_time(
 /// [`RunRequest::unattended`]).
 ///
 /// # Errors
-/// [`LaunchError`] if a design or a run fails.
-pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchError> {
+/// [`BenchError`] if a design, a run or a floor fails.
+pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, BenchError> {
     let kind = base.config.controller.kind;
-    let setup = Setup::new(&base.config)?;
+    let setup = Setup::new(&base.config).map_err(LaunchError::from)?;
     let mut designs = vec![design_time(
         "model+zoh+kalman",
         plan.design_repeats,
@@ -167,16 +247,17 @@ pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchEr
 
     let ticks = (plan.lockstep_s / base.config.ts_s).round() as u64;
     let t = Instant::now();
-    let records = inproc::fly(&setup, kind, ticks)?;
+    let records = inproc::fly(&setup, kind, ticks).map_err(LaunchError::from)?;
     let in_process_ticks_per_s = records.len() as f64 / t.elapsed().as_secs_f64();
 
     let mut req = RunRequest::unattended(base.config.clone(), base.exe.clone());
     req.config.duration_s = plan.lockstep_s;
     let lockstep = launch::run(&req)?.summary;
+    let ring = ring::measure(&req.exe, ticks.max(1), supervisor::rig::LOCKSTEP_SPIN)?;
 
     req.config.duration_s = plan.real_time_s;
     req.lockstep = false;
-    let real_time = real_time_parts(&req, plan)?;
+    let (real_time, link_floor) = real_time_parts(&req, plan)?;
 
     Ok(BenchReport {
         cpus: std::thread::available_parallelism().map_or(1, usize::from),
@@ -185,16 +266,22 @@ pub fn bench(base: &RunRequest, plan: BenchPlan) -> Result<BenchReport, LaunchEr
         in_process_ticks_per_s,
         lockstep_ticks_per_s: lockstep.ticks_per_s,
         lockstep_ratio: lockstep.ticks_per_s / in_process_ticks_per_s,
+        ring_laps_per_s: ring.laps_per_s,
+        lockstep_to_ring: lockstep.ticks_per_s / ring.laps_per_s,
         kernel: KernelInfo::read(),
         load: plan.load,
         real_time,
+        link_floor,
     })
 }
 
 /// The real-time runs of `plan`, beside `plan.load` busy processes (started before the first
 /// and stopped after the last, so every run sees the same load); with `plan.remote`, each run
 /// is followed by the same run with the controller behind a loopback bridge.
-fn real_time_parts(req: &RunRequest, plan: BenchPlan) -> Result<Vec<RealTimePart>, LaunchError> {
+fn real_time_parts(
+    req: &RunRequest,
+    plan: BenchPlan,
+) -> Result<(Vec<RealTimePart>, Option<LinkFloor>), BenchError> {
     let rt = match plan.scheduling {
         Scheduling::Both => vec![true, false],
         Scheduling::Rt => vec![true],
@@ -205,30 +292,68 @@ fn real_time_parts(req: &RunRequest, plan: BenchPlan) -> Result<Vec<RealTimePart
         move |source| LaunchError::Rig(supervisor::rig::RigError::Spawn { name, source })
     };
     let _load = Load::start(&req.exe, plan.load).map_err(spawn_err("busy load"))?;
-    let remote = if plan.remote {
-        Some(LoopbackBridge::start(&req.exe).map_err(spawn_err("remote bridge"))?)
+    let (remote, link_floor) = if plan.remote {
+        let endpoint = loopback::endpoint();
+        let ticks = (req.config.duration_s / req.config.ts_s).round().max(1.0) as usize;
+        let floor = loopback::link_floor(&req.exe, &endpoint, ticks, req.config.ts_s)?;
+        let bridge = loopback::LoopbackBridge::start(&req.exe, endpoint)
+            .map_err(spawn_err("remote bridge"))?;
+        (Some(bridge), Some(floor))
     } else {
-        None
+        (None, None)
     };
-    let mut parts = Vec::with_capacity(rt.len() * 2);
+    let mut parts = Vec::with_capacity(rt.len() * 3);
+    let floored = |r: &RunRequest| -> Result<RealTimePart, BenchError> {
+        let floor = wake_floor(r).map_err(BenchError::Floor)?;
+        let mut p = part(launch::run(r)?.summary, floor);
+        if let (Some(b), Some(f)) = (&p.bridge, &link_floor) {
+            let link = &b.link_round_trip_us;
+            p.link_round_trip_to_floor = Some(Ratios::of(
+                &Percentiles {
+                    p50: link.p50,
+                    p99: link.p99,
+                    max: link.max,
+                },
+                &f.round_trip_us,
+            ));
+        }
+        Ok(p)
+    };
     for on in rt {
         let mut r = req.clone();
         r.config.realtime.enabled = on && req.config.realtime.enabled;
-        parts.push(part(launch::run(&r)?.summary));
+        parts.push(floored(&r)?);
         if plan.safety {
             let mut net = r.clone();
             net.config.safety = Some(scenario::safety::SafetySettings::default());
-            parts.push(part(launch::run(&net)?.summary));
+            parts.push(floored(&net)?);
         }
         if let Some(bridge) = &remote {
             r.config.controller.remote = Some(bridge.endpoint.clone());
-            parts.push(part(launch::run(&r)?.summary));
+            parts.push(floored(&r)?);
         }
     }
-    Ok(parts)
+    Ok((parts, link_floor))
 }
 
-fn part(s: supervisor::summary::RunSummary) -> RealTimePart {
+/// Most wakes of one floor measurement: a minute at 100 Hz, so that a 10-minute soak's floor
+/// does not double the sitting (a minute's p99 rests on 60 samples above it).
+const MAX_FLOOR_WAKES: usize = 6000;
+
+/// The one-wake floor for run `r`: its clock thread's request, one wake per tick of the run
+/// (at most [`MAX_FLOOR_WAKES`]).
+fn wake_floor(r: &RunRequest) -> std::io::Result<scheduling::floor::WakeFloor> {
+    let ticks = (r.config.duration_s / r.config.ts_s).round().max(1.0) as usize;
+    let wakes = ticks.min(MAX_FLOOR_WAKES);
+    scheduling::floor::one_wake(
+        &r.config.realtime.supervisor_request(false),
+        Duration::from_secs_f64(r.config.ts_s),
+        wakes,
+    )
+}
+
+fn part(s: supervisor::summary::RunSummary, floor: scheduling::floor::WakeFloor) -> RealTimePart {
+    let one_wake_floor_us = Percentiles::of(&floor.latency_us);
     let rt_granted = !s.scheduling.processes.is_empty()
         && s.scheduling
             .processes
@@ -243,140 +368,11 @@ fn part(s: supervisor::summary::RunSummary) -> RealTimePart {
         tick_jitter_us: s.tick_jitter_us,
         deadline_misses: s.deadline_misses,
         safety_net: s.safety.is_some(),
+        loop_latency_to_floor: Ratios::of(&s.loop_latency_us, &one_wake_floor_us),
+        link_round_trip_to_floor: None,
+        one_wake_floor_us,
+        one_wake_floor_granted: floor.granted,
         scheduling: s.scheduling,
         bridge: s.bridge,
     }
-}
-
-/// `helirig bridge --remote` on a loopback port, for the bench's bridged runs; stopped
-/// (SIGTERM, then waited for) when dropped.
-struct LoopbackBridge {
-    child: std::process::Child,
-    endpoint: String,
-}
-
-impl LoopbackBridge {
-    fn start(exe: &std::path::Path) -> std::io::Result<Self> {
-        // A port of this process's own, so that two benches on one machine never meet.
-        let endpoint = format!("tcp/127.0.0.1:{}", 40_000 + std::process::id() % 20_000);
-        let child = std::process::Command::new(exe)
-            .args(["bridge", "--remote", "--listen", &endpoint])
-            .stdin(std::process::Stdio::null())
-            .stdout(std::process::Stdio::null())
-            .spawn()?;
-        Ok(Self { child, endpoint })
-    }
-}
-
-impl Drop for LoopbackBridge {
-    fn drop(&mut self) {
-        if let Some(pid) = rustix::process::Pid::from_raw(self.child.id() as i32) {
-            let _ = rustix::process::kill_process(pid, rustix::process::Signal::TERM);
-        }
-        let _ = self.child.wait();
-    }
-}
-
-/// The report as text.
-pub fn text(r: &BenchReport) -> String {
-    let mut out = format!(
-        "helirig bench: {} CPUs, controller {}\n\ndesign              median ms   min ms\n",
-        r.cpus,
-        r.controller.name()
-    );
-    for d in &r.designs {
-        out.push_str(&format!(
-            "{:<17} {:>10.3} {:>8.3}\n",
-            d.design, d.median_ms, d.min_ms
-        ));
-    }
-    out.push_str(&format!(
-        "\nin-process loop        {:>10.0} ticks/s\n\
-         lockstep, 4 processes  {:>10.0} ticks/s   ({:.4} of in-process)\n\n\
-         real time beside {} busy process(es); {}\n",
-        r.in_process_ticks_per_s,
-        r.lockstep_ticks_per_s,
-        r.lockstep_ratio,
-        r.load,
-        r.kernel.describe(),
-    ));
-    for (i, p) in r.real_time.iter().enumerate() {
-        out.push_str(&part_text(p));
-        // The safety net's run follows the same run without it: the cost, side by side.
-        if p.safety_net
-            && let Some(plain) = i.checked_sub(1).and_then(|j| r.real_time.get(j))
-        {
-            out.push_str(&format!(
-                "    the safety net's cost: loop latency p50 {:.3}×, p99 {:.3}× the run without it\n",
-                p.loop_latency_us.p50 / plain.loop_latency_us.p50,
-                p.loop_latency_us.p99 / plain.loop_latency_us.p99,
-            ));
-        }
-    }
-    out
-}
-
-fn part_text(p: &RealTimePart) -> String {
-    let (l, h, j, c) = (
-        &p.loop_latency_us,
-        &p.hop_latency_us,
-        &p.tick_jitter_us,
-        &p.scheduling.clock_thread,
-    );
-    let net = if p.safety_net {
-        ", with the safety net (warm fallback)"
-    } else {
-        ""
-    };
-    let asked = match (p.rt_requested, &p.bridge) {
-        (true, None) => "real-time scheduling".to_owned(),
-        (false, None) => "normal priority (--no-rt)".to_owned(),
-        (true, Some(b)) => format!(
-            "real-time scheduling, controller behind the bridge ({})",
-            b.endpoint
-        ),
-        (false, Some(b)) => format!(
-            "normal priority (--no-rt), controller behind the bridge ({})",
-            b.endpoint
-        ),
-    };
-    let bridge = p.bridge.as_ref().map_or(String::new(), |b| {
-        format!(
-            "    bridge: link round trip p50 {:.1}  p99 {:.1} us, remote controller p50 {:.1}  p99 {:.1} us\n",
-            b.link_round_trip_us.p50,
-            b.link_round_trip_us.p99,
-            b.remote_node_us.p50,
-            b.remote_node_us.p99
-        )
-    });
-    let text = format!(
-        "  {asked}{net}, {} ticks: {}\n\
-         \x20   loop latency p50 {:.1}  p99 {:.1}  max {:.1} us\n\
-         \x20   one hop, tick → plant     p50 {:.1}  p99 {:.1} us\n\
-         \x20   one hop, command → plant  p50 {:.1}  p99 {:.1} us\n\
-         \x20   plant → command           p50 {:.1}  p99 {:.1} us (the controller's hop and compute)\n\
-         \x20   tick jitter  p50 {:.1}  p99 {:.1}  max {:.1} us   deadline misses {}\n\
-         \x20   clock thread: {} page faults, {} preemptions; steal {} ms\n",
-        p.ticks,
-        p.scheduling.line(),
-        l.p50,
-        l.p99,
-        l.max,
-        h.tick_to_plant.p50,
-        h.tick_to_plant.p99,
-        h.command_to_plant.p50,
-        h.command_to_plant.p99,
-        h.plant_to_command.p50,
-        h.plant_to_command.p99,
-        j.p50,
-        j.p99,
-        j.max,
-        p.deadline_misses,
-        c.minor_faults + c.major_faults,
-        c.involuntary_switches,
-        p.scheduling
-            .steal_ms
-            .map_or("?".to_owned(), |s| format!("{s:.0}")),
-    );
-    text + &bridge
 }

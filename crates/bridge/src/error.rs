@@ -57,4 +57,12 @@ pub enum BridgeError {
         /// The OS error.
         source: std::io::Error,
     },
+    /// The bench's ping-pong got no echo of its first ping (`bridge::floor`).
+    #[error("the Zenoh ping-pong on {endpoint}: no echo within {waited_s} s")]
+    NoEcho {
+        /// The Zenoh endpoint.
+        endpoint: String,
+        /// How long it waited.
+        waited_s: f64,
+    },
 }

@@ -14,6 +14,8 @@
 //! which the supervisor reads too, are `wire::remote`'s.
 
 pub mod error;
+#[cfg(feature = "zenoh")]
+pub mod floor;
 pub mod frame;
 pub mod keys;
 #[cfg(feature = "zenoh")]

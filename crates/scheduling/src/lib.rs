@@ -13,6 +13,7 @@
 //! tick (the plant also `REAL_TIME_PLANT_SPIN` for its command), yielding between polls; all
 //! other waits block.
 
+pub mod floor;
 pub mod kernel;
 pub mod load;
 mod report;
@@ -104,6 +105,15 @@ impl Granted {
     /// Whether the loop thread runs SCHED_FIFO.
     pub fn is_fifo(&self) -> bool {
         self.policy == Policy::Fifo
+    }
+
+    /// The policy and priority as the tables print them: `fifo 51`, `other 0`.
+    pub fn policy_line(&self) -> String {
+        let policy = serde_json::to_value(self.policy)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_owned))
+            .unwrap_or_default();
+        format!("{policy} {}", self.priority)
     }
 }
 

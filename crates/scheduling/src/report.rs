@@ -131,13 +131,7 @@ impl SchedulingSummary {
         let each: Vec<String> = self
             .processes
             .iter()
-            .map(|g| {
-                let policy = serde_json::to_value(g.policy)
-                    .ok()
-                    .and_then(|v| v.as_str().map(str::to_owned))
-                    .unwrap_or_default();
-                format!("{} {policy} {}", g.process, g.priority)
-            })
+            .map(|g| format!("{} {}", g.process, g.policy_line()))
             .collect();
         let locked = self.processes.iter().filter(|g| g.locked_memory).count();
         format!(

@@ -238,7 +238,25 @@ pub fn open_pubsub_versioned<T: WireSample>(
     names: &ServiceNames,
     version: u32,
 ) -> Result<PubSubService<T>, WireError> {
-    let service = names.topic(T::TOPIC);
+    open_pubsub_at::<T>(node, &names.topic(T::TOPIC), version)
+}
+
+/// Opens (or creates) a publish–subscribe service of `T` under the explicit name `service`,
+/// sized and versioned as `T`'s topic: the same path as the loop's samples without the loop
+/// (`helirig bench`'s ring of processes measures it).
+pub fn open_pubsub_named<T: WireSample>(
+    node: &Node<Transport>,
+    service: &str,
+) -> Result<PubSubService<T>, WireError> {
+    open_pubsub_at::<T>(node, service, WIRE_VERSION)
+}
+
+fn open_pubsub_at<T: WireSample>(
+    node: &Node<Transport>,
+    service: &str,
+    version: u32,
+) -> Result<PubSubService<T>, WireError> {
+    let service = service.to_owned();
     let name = service_name(&service)?;
     let qos = T::TOPIC.qos();
     node.service_builder(&name)
@@ -275,7 +293,13 @@ pub fn open_wake_event(
     names: &ServiceNames,
     role: Role,
 ) -> Result<EventService, WireError> {
-    let service = names.wake(role);
+    open_event_named(node, &names.wake(role))
+}
+
+/// Opens (or creates) an event service under the explicit name `service`, sized and versioned
+/// as a node's wake event (for `helirig bench`'s ring of processes).
+pub fn open_event_named(node: &Node<Transport>, service: &str) -> Result<EventService, WireError> {
+    let service = service.to_owned();
     let name = service_name(&service)?;
     node.service_builder(&name)
         .event()

@@ -35,7 +35,7 @@ pub(crate) const LOCKSTEP_TICK_TIMEOUT: Duration = Duration::from_secs(2);
 /// How long a node has to exit after the stop order before it is killed.
 pub(crate) const EXIT_GRACE: Duration = Duration::from_secs(3);
 /// Spin before blocking in lockstep (see `wire::wake`).
-pub(crate) const LOCKSTEP_SPIN: Duration = Duration::from_micros(200);
+pub const LOCKSTEP_SPIN: Duration = Duration::from_micros(200);
 /// Spin before blocking in real time, for the plant only: after it has published a tick's
 /// measurement it expects the command within a few hundred µs, so it polls (yielding) that
 /// long before it sleeps. The other nodes block at once: more spinners than cores made the
