@@ -86,19 +86,31 @@ impl Pool<'_> {
         &self.designs[s * Kind::ALL.len() + k]
     }
 
+    /// The design of `key`'s stage and controller, made once whatever the seed.
+    fn designed(&self, key: &RunKey) -> Result<&(Setup, DiscreteController), CompareError> {
+        let config = self.campaign.config(key.stage, key.controller, key.seed);
+        let designed = self.slot(key.stage, key.controller).get_or_init(|| {
+            let setup = Setup::new(&config).map_err(Arc::new)?;
+            let c = setup.controller(key.controller).map_err(Arc::new)?;
+            Ok((setup, c))
+        });
+        designed.as_ref().map_err(|e| CompareError::Setup {
+            run: describe(key),
+            source: Arc::clone(e),
+        })
+    }
+
+    /// Whether `key`'s design flies on the Kalman estimate (the safety net's innovation
+    /// limit judges only those).
+    fn estimate_fed(&self, key: &RunKey) -> Result<bool, CompareError> {
+        Ok(self.designed(key)?.1.form().measurement == controller::runtime::Feedback::Estimate)
+    }
+
     fn records(&self, key: &RunKey) -> Result<Vec<TickRecord>, CompareError> {
         let config = self.campaign.config(key.stage, key.controller, key.seed);
         match self.campaign.engine {
             Engine::Inproc => {
-                let designed = self.slot(key.stage, key.controller).get_or_init(|| {
-                    let setup = Setup::new(&config).map_err(Arc::new)?;
-                    let c = setup.controller(key.controller).map_err(Arc::new)?;
-                    Ok((setup, c))
-                });
-                let (setup, controller) = designed.as_ref().map_err(|e| CompareError::Setup {
-                    run: describe(key),
-                    source: Arc::clone(e),
-                })?;
+                let (setup, controller) = self.designed(key)?;
                 let mut setup = setup.clone();
                 setup.config.seed = key.seed;
                 supervisor::inproc::fly_with(&setup, controller.clone(), config.ticks()).map_err(
@@ -175,14 +187,22 @@ pub fn fly(
         while !failed.load(Ordering::Relaxed) {
             let i = next.fetch_add(1, Ordering::Relaxed);
             let Some(key) = runs.get(i) else { break };
-            match pool.records(key) {
-                Ok(records) => {
+            match pool
+                .records(key)
+                .and_then(|r| Ok((pool.estimate_fed(key)?, r)))
+            {
+                Ok((estimate_fed, records)) => {
                     let flown = Flown {
                         result: RunResult {
                             key: *key,
                             metrics: RunMetrics::of(&records, ts_s(key)),
                             trace: (key.seed_index == 0).then(|| Trace::of(&records)),
-                            safety: Some(super::safety::check(&records, ts_s(key), world(key))),
+                            safety: Some(super::safety::check(
+                                &records,
+                                ts_s(key),
+                                world(key),
+                                estimate_fed,
+                            )),
                         },
                         records: keep_records(key).then_some(records),
                     };

@@ -9,7 +9,7 @@ use crate::findings::Stage;
 use record::TickRecord;
 use scenario::safety::SafetySettings;
 use serde::{Deserialize, Serialize};
-use supervisor::policy::safety::{Limit, Peaks, SafetyMonitor};
+use supervisor::policy::safety::{Active, Limit, Peaks, SafetyMonitor};
 
 /// What the monitor made of one run.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -34,11 +34,18 @@ pub struct Trip {
 }
 
 /// Runs the default monitor over `records` (flown at `ts_s`; `world_frame`: the position limit
-/// applies). The monitor keeps watching after a breach (re-armed at once, no grace), so the
+/// applies; `estimate_fed`: the design flies on the Kalman estimate, so the innovation limit
+/// judges it). The monitor keeps watching after a breach (re-armed at once, no grace), so the
 /// peaks cover the whole flight.
-pub fn check(records: &[TickRecord], ts_s: f64, world_frame: bool) -> SafetyCheck {
-    let first_id = records.first().map_or(1, |r| r.controller_id);
-    let mut monitor = SafetyMonitor::new(&SafetySettings::default(), ts_s, world_frame, first_id);
+pub fn check(
+    records: &[TickRecord],
+    ts_s: f64,
+    world_frame: bool,
+    estimate_fed: bool,
+) -> SafetyCheck {
+    let active = |id| Active { id, estimate_fed };
+    let first = active(records.first().map_or(1, |r| r.controller_id));
+    let mut monitor = SafetyMonitor::new(&SafetySettings::default(), ts_s, world_frame, first);
     let mut trip = None;
     for r in records {
         if let Some(b) = monitor.check(r) {
@@ -48,7 +55,7 @@ pub fn check(records: &[TickRecord], ts_s: f64, world_frame: bool) -> SafetyChec
                 value: b.value,
                 bound: b.bound,
             });
-            monitor.rearm(r.tick + 1, 0, r.controller_id);
+            monitor.rearm(r.tick + 1, 0, active(r.controller_id));
         }
     }
     SafetyCheck {

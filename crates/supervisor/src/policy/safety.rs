@@ -68,13 +68,22 @@ pub struct Breach {
     pub bound: f64,
 }
 
+/// The controller the monitor watches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Active {
+    /// Its wire id (its commands are checked as they arrive).
+    pub id: u32,
+    /// It flies on the Kalman estimate: the innovation limit judges it.
+    pub estimate_fed: bool,
+}
+
 /// The monitor.
 #[derive(Debug, Clone)]
 pub struct SafetyMonitor {
     settings: SafetySettings,
     ts_s: f64,
-    /// The wire id of the controller flying (its commands are checked).
-    active_id: u32,
+    /// The controller flying (its commands are checked).
+    active: Active,
     world_frame: bool,
     /// Records of earlier ticks belong to the controller flying before the last re-arm.
     armed_from: u64,
@@ -115,13 +124,13 @@ pub struct Peaks {
 
 impl SafetyMonitor {
     /// A monitor of `settings` at tick period `ts_s`; `world_frame`: the flight has a target
-    /// position (the position limit applies); `active_id`: the controller flying first. Armed,
+    /// position (the position limit applies); `active`: the controller flying first. Armed,
     /// with the grace from tick 0.
-    pub fn new(settings: &SafetySettings, ts_s: f64, world_frame: bool, active_id: u32) -> Self {
+    pub fn new(settings: &SafetySettings, ts_s: f64, world_frame: bool, active: Active) -> Self {
         let mut m = Self {
             settings: settings.clone(),
             ts_s,
-            active_id,
+            active,
             world_frame,
             armed_from: 0,
             hard_from: 0,
@@ -134,18 +143,18 @@ impl SafetyMonitor {
             peaks: [0.0; 7],
         };
         let grace = (settings.grace_s / ts_s).round() as u64;
-        m.rearm(0, grace, active_id);
+        m.rearm(0, grace, active);
         m.hard_from = 0;
         m
     }
 
-    /// Arms the monitor again from tick `k` for controller `active_id` (a new controller
+    /// Arms the monitor again from tick `k` for controller `active` (a new controller
     /// flies): records before `k` are the old controller's and ignored; every limit but a bad
     /// command is watched from `k + grace_ticks` on (a fallback's recovery: it takes over a
     /// flight already past a limit); the windows are emptied.
-    pub fn rearm(&mut self, k: u64, grace_ticks: u64, active_id: u32) {
+    pub fn rearm(&mut self, k: u64, grace_ticks: u64, active: Active) {
         self.tripped = false;
-        self.active_id = active_id;
+        self.active = active;
         self.armed_from = k;
         self.hard_from = k + grace_ticks;
         self.watch_from = k + grace_ticks;
@@ -207,7 +216,7 @@ impl SafetyMonitor {
         tick: u64,
         u_rad: &[f64; 4],
     ) -> Option<Breach> {
-        if self.tripped || controller_id != self.active_id {
+        if self.tripped || controller_id != self.active.id {
             return None;
         }
         let worst = worst_abs(u_rad);
@@ -288,7 +297,19 @@ impl SafetyMonitor {
                 s.max_position_error_ft,
             )),
             watched.then_some((Limit::Saturation, saturated_s, s.max_saturated_s)),
-            (watched && full).then_some((Limit::Innovation, mean_nis, s.max_mean_nis)),
+            // Read always (its peak is the estimator's health), judged only for a controller
+            // that flies on the estimate: in gusty air every estimator innovation grows (the
+            // filter's model has no gust), and a law on the true state or the outputs is
+            // unaffected by it.
+            (watched && full).then_some((
+                Limit::Innovation,
+                mean_nis,
+                if self.active.estimate_fed {
+                    s.max_mean_nis
+                } else {
+                    f64::INFINITY
+                },
+            )),
             watched.then_some((Limit::HeldTicks, held, s.max_held_ticks as f64)),
         ]
     }

@@ -137,7 +137,7 @@ impl<'a> Flight<'a> {
                 s,
                 setup.config.ts_s,
                 world,
-                flight.nodes.active.id,
+                flight.active_watched(),
             )
         });
         (flight, ticks)

@@ -8,7 +8,7 @@
 use super::flight::{Flight, Out};
 use super::nodes::{self, ActiveController, Spawn};
 use super::{EventKind, RigError};
-use crate::policy::safety::Breach;
+use crate::policy::safety::{Active, Breach};
 use crate::summary::{SafetySummary, TripSummary};
 use scenario::safety::{OffenderPolicy, SafetySettings, TripAction};
 use wire::ports::{notify, send};
@@ -19,6 +19,14 @@ use wire::{Control, ControlKind, Role, SampleHeader, Topic};
 pub(crate) const RECOVERY_S: f64 = 10.0;
 
 impl Flight<'_> {
+    /// The controller flying, as the monitor watches it.
+    pub(crate) fn active_watched(&self) -> Active {
+        Active {
+            id: self.nodes.active.id,
+            estimate_fed: self.nodes.active.source == controller::runtime::Feedback::Estimate,
+        }
+    }
+
     /// The safety settings of the run, if it has a safety net.
     fn safety_settings(&self) -> Option<&SafetySettings> {
         self.setup.config.safety.as_ref()
@@ -189,8 +197,9 @@ impl Flight<'_> {
             }
         }
         let recovery = (RECOVERY_S / self.ts()).round() as u64;
+        let active = self.active_watched();
         if let Some(m) = self.intake.safety.as_mut() {
-            m.rearm(k, recovery, new_id);
+            m.rearm(k, recovery, active);
         }
         self.event(
             out,
@@ -215,9 +224,9 @@ impl Flight<'_> {
         if self.safety_settings().is_none() {
             return Ok(());
         }
-        let active_id = self.nodes.active.id;
+        let active = self.active_watched();
         if let Some(m) = self.intake.safety.as_mut() {
-            m.rearm(k, 0, active_id);
+            m.rearm(k, 0, active);
         }
         if self.standby_is_offender
             && let Some(kept) = self.nodes.standby.take()

@@ -16,8 +16,16 @@ fn calm(k: u64) -> TickRecord {
     }
 }
 
+/// Controller `id`, flying on the Kalman estimate (every limit judges it).
+fn fed(id: u32) -> Active {
+    Active {
+        id,
+        estimate_fed: true,
+    }
+}
+
 fn monitor() -> SafetyMonitor {
-    SafetyMonitor::new(&SafetySettings::default(), TS, true, 1)
+    SafetyMonitor::new(&SafetySettings::default(), TS, true, fed(1))
 }
 
 /// Feeds `monitor` calm records until the grace (2 s) is over, then `bad(k)` from tick 300 on;
@@ -72,7 +80,7 @@ fn a_bad_command_of_the_active_controller_trips_as_it_arrives_and_another_ids_do
     assert_eq!((b.tick, b.limit, b.bound), (7, Limit::BadCommand, 10.0));
     assert_eq!(m.check_command(1, 8, &[f64::NAN; 4]), None, "once");
     // After the takeover the new active id is the one watched.
-    m.rearm(9, 0, 2);
+    m.rearm(9, 0, fed(2));
     assert_eq!(
         m.check_command(1, 9, &[f64::NAN; 4]),
         None,
@@ -108,7 +116,7 @@ fn position_error_trips_in_the_world_frame_only() {
     let b = first_breach(monitor(), far).expect("trips");
     assert_eq!((b.tick, b.limit), (300, Limit::PositionError));
     assert!((b.value - 25.0f64.hypot(25.0)).abs() < 1e-12);
-    let body = SafetyMonitor::new(&SafetySettings::default(), TS, false, 1);
+    let body = SafetyMonitor::new(&SafetySettings::default(), TS, false, fed(1));
     assert_eq!(first_breach(body, far), None, "no target in the body frame");
 }
 
@@ -156,6 +164,29 @@ fn the_innovation_trips_on_its_window_mean() {
 }
 
 #[test]
+fn the_innovation_is_read_but_not_judged_for_a_law_off_the_estimate() {
+    // The same estimator trouble under a controller on the true state (or the outputs): the
+    // flight is not flown on the estimate, so it is no breach; its peak is still kept.
+    let on_truth = Active {
+        id: 1,
+        estimate_fed: false,
+    };
+    let mut m = SafetyMonitor::new(&SafetySettings::default(), TS, true, on_truth);
+    let b = first_breach(m.clone(), |k| {
+        let mut r = calm(k);
+        r.nis = 20.0;
+        r
+    });
+    assert_eq!(b, None);
+    for k in 0..1000 {
+        let mut r = calm(k);
+        r.nis = 20.0;
+        assert_eq!(m.check(&r), None);
+    }
+    assert!((m.peaks().mean_nis - 20.0).abs() < 1e-9, "{:?}", m.peaks());
+}
+
+#[test]
 fn predicted_estimates_are_not_chi_square_draws() {
     // A long dropout: NIS 0 on every predicted tick must not pull the mean down, nor count.
     let b = first_breach(monitor(), |k| {
@@ -191,7 +222,7 @@ fn rearming_starts_the_grace_over_and_forgets_the_windows() {
     let mut r = calm(400);
     r.reference_ftps[2] = 16.0;
     assert!(m.check(&r).is_some());
-    m.rearm(401, 200, 1);
+    m.rearm(401, 200, fed(1));
     assert!(!m.tripped());
     for k in 401..601 {
         let mut r = calm(k);
@@ -216,7 +247,7 @@ fn after_a_trip_the_old_controllers_records_are_ignored_and_the_recovery_watches
         Some(Limit::Attitude)
     );
     // The fallback (id 2) flies from tick 502 with 10 s of recovery.
-    m.rearm(502, 1000, 2);
+    m.rearm(502, 1000, fed(2));
     assert_eq!(m.check(&tilted(501)), None, "the offender's last record");
     for k in 502..1502 {
         assert_eq!(m.check(&tilted(k)), None, "tick {k}: recovering");
@@ -228,7 +259,7 @@ fn after_a_trip_the_old_controllers_records_are_ignored_and_the_recovery_watches
         Some(Limit::BadCommand),
         "watched throughout"
     );
-    m.rearm(1001, 500, 2);
+    m.rearm(1001, 500, fed(2));
     assert_eq!(
         m.check(&tilted(1501)).map(|b| b.limit),
         Some(Limit::Attitude),
