@@ -22,9 +22,11 @@ What it does:
      analytics off, `RUST_LOG=error` (warnings would show as toasts over the panes), gRPC on
      127.0.0.1 and a free port, at nice 10.
   3. Moves the pointer to the empty middle of the top bar (no hover tooltip) and grabs the screen
-     (Pillow's XCB grab) every --poll seconds until it stays unchanged for --settle seconds with
-     the blueprint's panes all in place (or unchanged four times as long on something else), or
-     --timeout. Software rendering runs at about one frame a second; the plots' zoom animates.
+     (Pillow's XCB grab) every --poll seconds until it stays unchanged for --settle seconds, and
+     for twice the longest pause seen between two changes, with the blueprint's panes all in
+     place (or unchanged four times as long on something else), or --timeout. Software
+     rendering runs at about one frame a second, slower while a long recording loads (a pause
+     in loading must not pass for the end of it); the plots' zoom animates.
   4. Writes the screenshot and checks it, one line per check with the measured value and the
      threshold:
        size      the image is the display's size;
@@ -515,7 +517,10 @@ def capture(rrd: Path, size: tuple[int, int, int], args, tmp: Path, procs: dict)
     x.warp(size[0] // 2, 12)
 
     need = max(1, round(args.settle / args.poll))
-    last, stable, grabs = None, 0, 0
+    # The longest pause seen between two changes of the screen (in grabs): while the viewer
+    # loads a long recording under software rendering, a frame can take longer than --settle,
+    # so the screen must stay unchanged for twice that pause too.
+    last, stable, grabs, pause = None, 0, 0, 0
     while True:
         time.sleep(args.poll)
         if procs["viewer"].poll() is not None:
@@ -527,7 +532,10 @@ def capture(rrd: Path, size: tuple[int, int, int], args, tmp: Path, procs: dict)
         changed = 1.0
         if last is not None and drawn:
             changed = float((last != frame).any(axis=2).mean())
-        stable = stable + 1 if changed <= args.max_change else 0
+        if changed <= args.max_change:
+            stable += 1
+        else:
+            pause, stable = max(pause, stable), 0
         last = frame if drawn else None
         if args.verbose:
             print(f"  grab {grabs} at {elapsed:5.1f} s: {changed:.6f} of the pixels changed",
@@ -537,7 +545,8 @@ def capture(rrd: Path, size: tuple[int, int, int], args, tmp: Path, procs: dict)
                 Image.fromarray(frame).save(args.frames / f"grab-{grabs:03d}.png")
         # Settled on the blueprint's layout, or on something else for long enough (the checks
         # then say what is wrong).
-        if stable >= need and (stable >= 4 * need or layout_on_screen(frame, args)):
+        settled = max(need, 2 * pause + 1)
+        if stable >= settled and (stable >= 4 * settled or layout_on_screen(frame, args)):
             return Shot(frame, elapsed, grabs)
         if elapsed > args.timeout:
             if last is not None:

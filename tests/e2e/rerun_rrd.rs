@@ -1,7 +1,9 @@
 //! The Rerun stream end to end with the real binary: a short lockstep run saved as `.rrd`, read
-//! back with Rerun's own decoder, has every contract path, one row per tick on every series, the
-//! flown path ending at the run's final position, the properties, a blueprint; `replay` of the
-//! `.bin` recording gives the same paths and rows.
+//! back with Rerun's own decoder, has every contract path, one row per tick on every per-tick
+//! series (and at most that on the held ones), the flown path ending at the run's final
+//! position, the properties, a blueprint; `replay` of the `.bin` recording gives the same paths
+//! and rows. A run with a swap, a kill and a sensor dropout has them on the controller and
+//! sensor lanes, as events (a dropout where it starts and where it ends) and as markers.
 
 use crate::common::{helirig_rerun as helirig, scratch, summary, text};
 use std::path::Path;
@@ -27,6 +29,16 @@ fn assert_contract(rrd: &RrdSummary, ticks: usize) {
             "{p}: styled as static data"
         );
     }
+    for p in paths::held_series() {
+        let rows = rrd.temporal_rows[&p];
+        assert!(
+            (2..=ticks).contains(&rows),
+            "{p}: {rows} rows for {ticks} ticks"
+        );
+        assert!(rrd.static_entities.contains(&p), "{p}: styled");
+    }
+    // The measurement is the sensor's: no copy under velocity/.
+    assert!(!rrd.temporal_rows.contains_key("velocity/u/measured"));
     assert_eq!(rrd.temporal_rows[paths::VEHICLE], ticks);
     for t in [paths::SIM_TIME, paths::TICK] {
         assert!(
@@ -130,6 +142,113 @@ fn a_lockstep_run_saved_as_rrd_reads_back_with_every_path() {
     );
     for p in paths::per_tick_series() {
         assert_eq!(again.temporal_rows[&p], got.temporal_rows[&p], "{p}");
+    }
+}
+
+/// Rows per marker path of `kind`, one entry per marked plot.
+fn mark_rows(rrd: &RrdSummary, kind: paths::Mark) -> Vec<usize> {
+    paths::marked_plots()
+        .iter()
+        .map(|p| {
+            rrd.temporal_rows
+                .get(&paths::mark(p, kind))
+                .copied()
+                .unwrap_or(0)
+        })
+        .collect()
+}
+
+#[test]
+fn swaps_faults_and_restarts_are_on_the_controller_lane_and_marked_on_the_plots() {
+    let _machine = crate::common::shared();
+    let dir = scratch("rerun-timeline");
+    let rrd = dir.join("run.rrd");
+    let out = helirig(&[
+        "run",
+        "--lockstep",
+        "--duration",
+        "6",
+        "--quiet",
+        "--no-keys",
+        "--swap-at",
+        "2:hinf",
+        "--fault",
+        "kill:controller@4",
+        "--save",
+        arg(&rrd),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let got = read_rrd(&rrd).expect("rrd decodes");
+    assert_contract(&got, 600);
+    let lane = &got.states[paths::CONTROLLER_ACTIVE];
+    assert_eq!(lane, &["lqi", "hinf", "hinf down", "hinf"], "{lane:?}");
+    let plots = paths::marked_plots().len();
+    assert_eq!(
+        mark_rows(&got, paths::Mark::Swap),
+        vec![1; plots],
+        "the flip"
+    );
+    // The kill, and the death it caused.
+    assert_eq!(mark_rows(&got, paths::Mark::Fault), vec![2; plots]);
+    assert_eq!(mark_rows(&got, paths::Mark::Restart), vec![1; plots]);
+    assert_eq!(mark_rows(&got, paths::Mark::Dropout), vec![0; plots]);
+    assert_eq!(got.states[paths::SENSORS_DROPOUT], ["ok"]);
+    // Calm air and servos without dynamics: the air and the servo demand hold (a few rows).
+    for p in [
+        paths::gust("w"),
+        paths::wind("north"),
+        paths::servo_demand("col"),
+    ] {
+        let rows = got.temporal_rows[&p];
+        assert!(rows < 60, "{p}: {rows} rows in calm air");
+    }
+}
+
+#[test]
+fn a_sensor_dropout_is_an_event_where_it_starts_and_where_it_ends() {
+    let _machine = crate::common::shared();
+    let dir = scratch("rerun-dropout");
+    let rrd = dir.join("run.rrd");
+    let out = helirig(&[
+        "run",
+        "--scenario",
+        "gusty-helix",
+        "--lockstep",
+        "--duration",
+        "42",
+        "--quiet",
+        "--no-keys",
+        "--save",
+        arg(&rrd),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let got = read_rrd(&rrd).expect("rrd decodes");
+    assert_contract(&got, 4200);
+    // gusty-helix drops all three channels from 40 s to 41 s.
+    assert_eq!(got.states[paths::SENSORS_DROPOUT], ["ok", "u v w", "ok"]);
+    let dropouts: Vec<&String> = got.texts[paths::EVENTS]
+        .iter()
+        .filter(|t| t.starts_with("sensor dropout"))
+        .collect();
+    assert_eq!(
+        dropouts,
+        [
+            "sensor dropout: u v w",
+            "sensor dropout over: u v w (after 1.00 s)"
+        ]
+    );
+    let plots = paths::marked_plots().len();
+    assert_eq!(mark_rows(&got, paths::Mark::Dropout), vec![2; plots]);
+    assert_eq!(got.states[paths::CONTROLLER_ACTIVE], ["lqi"]);
+    // Turbulence on every axis every tick; the servos' lag shows their demand apart from what
+    // they applied.
+    for axis in ["u", "v", "w"] {
+        let rows = got.temporal_rows[&paths::gust(axis)];
+        assert!(rows > 4000, "gust {axis}: {rows} rows of 4200");
+    }
+    for input in ["lat", "lon", "ped", "col"] {
+        let rows = got.temporal_rows[&paths::servo_demand(input)];
+        assert!(rows > 100, "{input} servo demand: {rows} rows of 4200");
     }
 }
 

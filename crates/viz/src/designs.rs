@@ -3,6 +3,7 @@
 //! (`designs/<kind>/<stage>/…`), and a blueprint that overlays the designs per axis: a tab per
 //! stage with the velocities u, v, w and the four demands, every design on each plot.
 
+use super::blueprint::Layout;
 use super::sink::{self, Sink};
 use super::{RerunProperties, VizError, VizReport, paths};
 use controller::Kind;
@@ -197,7 +198,7 @@ pub fn stream(
 ) -> Result<VizReport, VizError> {
     let mut stages: Vec<Stage<'_>> = flights.iter().map(|f| f.stage).collect();
     stages.dedup();
-    let opened = sink::open_with(sink, info, &|| blueprint(&stages))?;
+    let opened = sink::open_with(sink, info, &|_| Layout::plain(blueprint(&stages)))?;
     let sent = styles(&opened.rec, &stages)
         .and_then(|()| flights.iter().try_for_each(|f| send(&opened.rec, f)));
     sent.map_err(|e| opened.error(e))?;

@@ -22,12 +22,17 @@ pub struct RrdSummary {
     pub timelines: BTreeSet<String>,
     /// Recording properties: `"<property>/<field>"` → text.
     pub properties: BTreeMap<String, String>,
-    /// Text log entries per entity, in file order.
+    /// Text log entries per entity, in time order (a tick's in file order).
     pub texts: BTreeMap<String, Vec<String>>,
+    /// State changes per entity (a state timeline's lane), in time order.
+    pub states: BTreeMap<String, Vec<String>>,
     /// Per entity with line strips: (tick, the last strip's vertices) at the greatest tick.
     pub last_strip: BTreeMap<String, (i64, Vec<[f32; 3]>)>,
     /// Whether a blueprint was stored alongside the recording.
     pub has_blueprint: bool,
+    /// The text entries and the state changes with their ticks.
+    timed_texts: BTreeMap<String, Vec<(i64, String)>>,
+    timed_states: BTreeMap<String, Vec<(i64, String)>>,
 }
 
 fn name(chunk: &Chunk) -> String {
@@ -74,16 +79,20 @@ impl RrdSummary {
             self.static_entities.insert(entity);
             return;
         }
-        self.texts.entry(entity.clone()).or_default().extend(texts);
-        *self.temporal_rows.entry(entity.clone()).or_default() += chunk.num_rows();
-        self.timelines
-            .extend(chunk.timelines().keys().map(|t| t.as_str().to_owned()));
         let ticks = chunk
             .timelines()
             .iter()
             .find(|(n, _)| n.as_str() == super::paths::TICK)
             .map(|(_, c)| c.times_raw().to_vec())
             .unwrap_or_default();
+        let texts: Vec<(i64, String)> = ticks.iter().copied().zip(texts).collect();
+        if !texts.is_empty() {
+            merge(&mut self.timed_texts, &mut self.texts, &entity, texts);
+        }
+        self.add_states(chunk, &entity, &ticks);
+        *self.temporal_rows.entry(entity.clone()).or_default() += chunk.num_rows();
+        self.timelines
+            .extend(chunk.timelines().keys().map(|t| t.as_str().to_owned()));
         let strips = chunk.iter_component::<rerun::components::LineStrip3D>(
             rerun::LineStrips3D::descriptor_strips().component,
         );
@@ -99,6 +108,43 @@ impl RrdSummary {
             }
         }
     }
+}
+
+impl RrdSummary {
+    /// The chunk's state changes, merged into the entity's by time (chunks may come out of
+    /// order: a lane's state can be logged from an event before the records of its tick).
+    fn add_states(&mut self, chunk: &Chunk, entity: &str, ticks: &[i64]) {
+        let component = rerun::StateChange::descriptor_state().component;
+        let found: Vec<(i64, String)> = ticks
+            .iter()
+            .zip(chunk.iter_component::<rerun::components::Text>(component))
+            .flat_map(|(t, b)| {
+                b.iter()
+                    .map(|s| (*t, s.as_str().to_owned()))
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        if !found.is_empty() {
+            merge(&mut self.timed_states, &mut self.states, entity, found);
+        }
+    }
+}
+
+/// Adds `found` to `entity`'s timed entries, and sets its entries in time order (a tick's in
+/// file order).
+fn merge(
+    timed: &mut BTreeMap<String, Vec<(i64, String)>>,
+    ordered: &mut BTreeMap<String, Vec<String>>,
+    entity: &str,
+    found: Vec<(i64, String)>,
+) {
+    let all = timed.entry(entity.to_owned()).or_default();
+    all.extend(found);
+    all.sort_by_key(|(t, _)| *t);
+    ordered.insert(
+        entity.to_owned(),
+        all.iter().map(|(_, s)| s.clone()).collect(),
+    );
 }
 
 /// Decodes `path`.

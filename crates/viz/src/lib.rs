@@ -2,14 +2,21 @@
 //! queue without ever waiting (a full queue drops the sample and counts it), and a logging thread
 //! batches the ticks into columns for the viewer or an `.rrd` file. Entity paths: [`paths`].
 
+mod blueprint;
+mod columns;
 pub mod designs;
+mod held;
 pub mod inspect;
+mod layout;
 mod path3d;
 pub mod paths;
 mod replay;
 mod sink;
 mod style;
+mod timeline;
 mod writer;
+
+pub use blueprint::{LIVE_WINDOW, Window};
 
 pub use replay::replay;
 pub use sink::Sink;
@@ -171,6 +178,19 @@ impl Viz {
     /// [`VizError`] if the sink cannot be opened (no viewer to spawn, bad address, unwritable
     /// file).
     pub fn start(sink: Sink, info: &RerunProperties) -> Result<Self, VizError> {
+        Self::start_with(sink, info, None)
+    }
+
+    /// [`Viz::start`], with the time panes showing `window` instead of the sink's default (the
+    /// last 30 s in a viewer, the whole run in a file).
+    ///
+    /// # Errors
+    /// As [`Viz::start`].
+    pub fn start_with(
+        sink: Sink,
+        info: &RerunProperties,
+        window: Option<Window>,
+    ) -> Result<Self, VizError> {
         let (tx, rx): (SyncSender<Msg>, Receiver<Msg>) = sync_channel(QUEUE_TICKS);
         let (opened_tx, opened_rx) = std::sync::mpsc::channel::<Result<(), VizError>>();
         let info = info.clone();
@@ -178,14 +198,14 @@ impl Viz {
             .name("helirig-rerun".into())
             .spawn(move || {
                 lower_priority();
-                let opened = sink::open(&sink, &info).and_then(|o| {
+                let opened = sink::open(&sink, &info, window).and_then(|o| {
                     style::setup(&o.rec, &info).map_err(|e| o.error(e))?;
                     Ok(o)
                 });
                 match opened {
                     Ok(o) => {
                         let _ = opened_tx.send(Ok(()));
-                        writer::run(o, &rx)
+                        writer::run(o, &rx, &info.controller)
                     }
                     Err(e) => {
                         let _ = opened_tx.send(Err(e));
@@ -225,7 +245,9 @@ impl Viz {
     }
 
     /// A text entry on `events` at (`sim_time_s`, `tick`): start, swap, fault, restart, stop.
-    /// Never blocks; a full queue drops it (counted).
+    /// A swap's flip, a fault, a death, a restart and a safety trip also get a marker on the
+    /// tracking and input plots, and the controller lane follows swaps, deaths and restarts
+    /// (see `timeline.rs` for the phrases read). Never blocks; a full queue drops it (counted).
     pub fn event(&mut self, sim_time_s: f64, tick: u64, text: &str) {
         self.offer(Msg::Event {
             sim_time_s,

@@ -1,7 +1,7 @@
 //! `helirig replay FILE.bin`: re-streams a `--record` file to Rerun with the same entity paths,
 //! timelines and properties as the live run.
 
-use super::{RerunProperties, Sink, Viz, VizError, VizReport};
+use super::{RerunProperties, Sink, Viz, VizError, VizReport, Window};
 use record::file as record_file;
 use std::path::Path;
 
@@ -28,7 +28,7 @@ pub fn replay(
         seed: config.seed,
         run_id: header.run_id.clone(),
     };
-    let mut viz = Viz::start(sink(&info.scenario), &info)?;
+    let mut viz = Viz::start_with(sink(&info.scenario), &info, Some(Window::WholeRun))?;
     let mut first = true;
     let mut last = (0.0, 0);
     let mut count = 0u64;

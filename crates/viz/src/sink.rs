@@ -1,7 +1,8 @@
 //! Where a recording goes: a spawned viewer, a viewer at an address, an `.rrd` file, or (by
 //! default) a viewer already listening on the default port, else `runs/<scenario>-<time>.rrd`.
 
-use super::{RerunProperties, VizError, style};
+use super::blueprint::{self, LIVE_WINDOW, Layout, Window};
+use super::{RerunProperties, VizError, layout};
 use rerun::{RecordingStream, RecordingStreamBuilder, RecordingStreamError};
 use std::net::{Ipv4Addr, SocketAddr, TcpStream};
 use std::path::{Path, PathBuf};
@@ -130,24 +131,40 @@ fn utc_stamp(unix_s: u64) -> String {
     )
 }
 
-/// Opens the stream for `sink`, with the blueprint attached.
-pub(super) fn open(sink: &Sink, info: &RerunProperties) -> Result<Opened, VizError> {
-    open_with(sink, info, &style::blueprint)
+/// Opens the stream for `sink` with the run's layout; its time panes show `window`, or by
+/// default the last 30 s in a viewer and the whole run in a file.
+pub(super) fn open(
+    sink: &Sink,
+    info: &RerunProperties,
+    window: Option<Window>,
+) -> Result<Opened, VizError> {
+    open_with(sink, info, &|w| layout::run_layout(window.unwrap_or(w)))
 }
 
-/// Opens the stream for `sink` with the layout `blueprint` makes (the comparison has its own).
+/// Opens the stream for `sink` and sends it the layout `layout` makes for the sink's default
+/// window (the comparison has its own layout).
 pub(super) fn open_with(
     sink: &Sink,
     info: &RerunProperties,
-    blueprint: &dyn Fn() -> rerun::blueprint::Blueprint,
+    layout: &dyn Fn(Window) -> Layout,
 ) -> Result<Opened, VizError> {
+    let opened = open_stream(sink, info)?;
+    let window = if opened.saved_to.is_some() {
+        Window::WholeRun
+    } else {
+        LIVE_WINDOW
+    };
+    blueprint::send(&opened.rec, &layout(window)).map_err(|e| opened.error(e))?;
+    Ok(opened)
+}
+
+/// Opens the stream for `sink`.
+fn open_stream(sink: &Sink, info: &RerunProperties) -> Result<Opened, VizError> {
     let builder = || {
-        RecordingStreamBuilder::new("helirig")
-            .recording_name(format!(
-                "{} {} seed {} ({})",
-                info.scenario, info.controller, info.seed, info.run_id
-            ))
-            .with_blueprint(blueprint())
+        RecordingStreamBuilder::new("helirig").recording_name(format!(
+            "{} {} seed {} ({})",
+            info.scenario, info.controller, info.seed, info.run_id
+        ))
     };
     let fail = |target: &str, e: RecordingStreamError| VizError::Rerun {
         target: target.to_owned(),

@@ -1,13 +1,20 @@
-//! The logging thread: collects ticks from the queue into columns and sends each series as one
-//! chunk per batch (`send_columns`); the 3-D paths as growing line strips, refreshed once per
-//! simulated second and at the end.
+//! The logging thread: collects ticks from the queue into batches and sends each batch's time
+//! series as columns ([`crate::columns`]); the 3-D paths as growing line strips, refreshed once
+//! per simulated second and at the end; the events, the state lanes and the markers
+//! ([`crate::timeline`]) as they come.
 
+use super::columns::Columns;
 use super::path3d::Trace;
+use super::paths::{self, Mark};
 use super::sink::Opened;
-use super::{Msg, VizError, VizReport, paths};
-use plant::model::ix;
+use super::timeline::{self, ControllerLane, Dropouts};
+use super::{Msg, VizError, VizReport, style};
 use record::TickRecord;
-use rerun::{LineStrips3D, Points3D, RecordingStream, RecordingStreamError, Scalars, TimeColumn};
+use rerun::{
+    LineStrips3D, Points3D, RecordingStream, RecordingStreamError, Scalars, StateChange,
+    TextLogLevel,
+};
+use std::collections::BTreeSet;
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
@@ -23,180 +30,140 @@ fn f32x3(v: [f64; 3]) -> [f32; 3] {
     v.map(|x| x as f32)
 }
 
+type Sent = Result<(), RecordingStreamError>;
+
+/// An event waiting for its tick's record: events come before the records of their tick are
+/// complete, and the lane and the markers need the records up to it (which controller flies,
+/// where the reference and the inputs are).
+#[derive(Debug, Clone)]
+struct Pending {
+    tick: u64,
+    sim_time_s: f64,
+    text: String,
+}
+
 /// The logging thread's state.
 struct Writer {
     rec: RecordingStream,
     batch: Vec<TickRecord>,
+    columns: Columns,
     reference: Trace,
     vehicle: Trace,
-    misses: u64,
     ticks: u64,
-    last: Option<(u64, f64)>,
+    last: Option<TickRecord>,
     paths_sent_at: Option<u64>,
+    lane: ControllerLane,
+    dropouts: Dropouts,
+    pending: Vec<Pending>,
+    styled_marks: BTreeSet<String>,
 }
 
 impl Writer {
+    fn new(rec: RecordingStream, controller: &str) -> Self {
+        Self {
+            rec,
+            batch: Vec::with_capacity(MAX_BATCH),
+            columns: Columns::default(),
+            reference: Trace::default(),
+            vehicle: Trace::default(),
+            ticks: 0,
+            last: None,
+            paths_sent_at: None,
+            lane: ControllerLane::new(controller),
+            dropouts: Dropouts::default(),
+            pending: Vec::new(),
+            styled_marks: BTreeSet::new(),
+        }
+    }
+
     fn time(&self, tick: u64, sim_time_s: f64) {
         self.rec.set_duration_secs(paths::SIM_TIME, sim_time_s);
         self.rec.set_time_sequence(paths::TICK, tick as i64);
     }
 
-    fn column(
-        &self,
-        path: &str,
-        index: &[TimeColumn; 2],
-        values: Vec<f64>,
-    ) -> Result<(), RecordingStreamError> {
-        self.rec.send_columns(
-            path,
-            index.clone(),
-            Scalars::new(values).columns_of_unit_batches()?,
-        )
-    }
-
-    fn flush(&mut self) -> Result<(), RecordingStreamError> {
+    fn flush(&mut self) -> Sent {
         if self.batch.is_empty() {
             return Ok(());
         }
         let b = std::mem::take(&mut self.batch);
-        let index = [
-            TimeColumn::new_duration_secs(paths::SIM_TIME, b.iter().map(|r| r.sim_time_s)),
-            TimeColumn::new_sequence(paths::TICK, b.iter().map(|r| r.tick as i64)),
-        ];
-        self.send_velocities(&b, &index)?;
-        self.send_tracking(&b, &index)?;
-        self.send_inputs(&b, &index)?;
-        self.send_timing(&b, &index)?;
-        self.send_positions(&b, &index)?;
+        self.columns.send(&self.rec, &b)?;
+        self.send_positions(&b)?;
+        for r in &b {
+            self.follow(r)?;
+            self.apply_pending(r, false)?;
+        }
+        self.last = b.last().cloned();
         self.batch = b;
         self.batch.clear();
         Ok(())
     }
 
-    /// The velocity plots: reference, true, measured and estimated, and the estimator's error.
-    fn send_velocities(
-        &mut self,
-        b: &[TickRecord],
-        index: &[TimeColumn; 2],
-    ) -> Result<(), RecordingStreamError> {
-        let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
-        for (a, axis) in paths::AXES.iter().enumerate() {
-            let state = [ix::U, ix::V, ix::W][a];
-            self.column(
-                &paths::velocity(axis, "reference"),
-                index,
-                col(&|r| r.reference_ftps[a]),
-            )?;
-            self.column(
-                &paths::velocity(axis, "true"),
-                index,
-                col(&|r| r.true_state[state]),
-            )?;
-            self.column(
-                &paths::velocity(axis, "measured"),
-                index,
-                col(&|r| r.measured_ftps[a]),
-            )?;
-            self.column(
-                &paths::velocity(axis, "estimate"),
-                index,
-                col(&|r| r.estimate[state]),
-            )?;
-            self.column(
-                &paths::estimator_error(axis),
-                index,
-                col(&|r| r.estimate[state] - r.true_state[state]),
-            )?;
+    /// The lanes and the dropouts' events and markers at record `r`.
+    fn follow(&mut self, r: &TickRecord) -> Sent {
+        if let Some(name) = self.lane.on_record(r.controller_id) {
+            self.state(paths::CONTROLLER_ACTIVE, r.tick, r.sim_time_s, &name)?;
+        }
+        if let Some(change) = self.dropouts.on_record(r.sim_time_s, r.dropped_mask) {
+            self.state(paths::SENSORS_DROPOUT, r.tick, r.sim_time_s, &change.state)?;
+            for text in &change.texts {
+                self.text(r.tick, r.sim_time_s, text, TextLogLevel::WARN)?;
+            }
+            if !change.texts.is_empty() {
+                self.marks(r, Mark::Dropout)?;
+            }
         }
         Ok(())
     }
 
-    /// The world-frame position error and the heading.
-    fn send_tracking(
-        &mut self,
-        b: &[TickRecord],
-        index: &[TimeColumn; 2],
-    ) -> Result<(), RecordingStreamError> {
-        let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
-        for (a, axis) in paths::POSITION_AXES.iter().enumerate() {
-            self.column(
-                &paths::position_error(axis),
-                index,
-                col(&|r| r.position_world_ft[a] - r.target_world_ft[a]),
-            )?;
-        }
-        self.column(
-            paths::HEADING,
-            index,
-            col(&|r| r.attitude_rad[2].to_degrees()),
-        )?;
-        Ok(())
-    }
-
-    /// The applied inputs with their ±30° limits.
-    fn send_inputs(
-        &mut self,
-        b: &[TickRecord],
-        index: &[TimeColumn; 2],
-    ) -> Result<(), RecordingStreamError> {
-        let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
-        let limit = paths::INPUT_LIMIT_DEG;
-        for (i, input) in paths::INPUTS.iter().enumerate() {
-            self.column(
-                &paths::control(input),
-                index,
-                col(&|r| r.applied_rad[i].to_degrees()),
-            )?;
-            self.column(
-                &paths::control_limit(input, true),
-                index,
-                vec![limit; b.len()],
-            )?;
-            self.column(
-                &paths::control_limit(input, false),
-                index,
-                vec![-limit; b.len()],
-            )?;
-        }
-        Ok(())
-    }
-
-    /// Loop latency, tick jitter and the running count of deadline misses.
-    fn send_timing(
-        &mut self,
-        b: &[TickRecord],
-        index: &[TimeColumn; 2],
-    ) -> Result<(), RecordingStreamError> {
-        let col = |f: &dyn Fn(&TickRecord) -> f64| b.iter().map(f).collect::<Vec<f64>>();
-        self.column(
-            &paths::timing("loop_latency_us"),
-            index,
-            col(&|r| r.loop_latency_us),
-        )?;
-        self.column(
-            &paths::timing("tick_jitter_us"),
-            index,
-            col(&|r| r.tick_jitter_us),
-        )?;
-        let mut misses = self.misses;
-        let cumulative: Vec<f64> = b
+    /// The events up to record `r`'s tick (`all`: every event left, at the end of the run):
+    /// their lane states, and their markers placed on `r`.
+    fn apply_pending(&mut self, r: &TickRecord, all: bool) -> Sent {
+        let due = self
+            .pending
             .iter()
-            .map(|r| {
-                misses += u64::from(r.held);
-                misses as f64
-            })
-            .collect();
-        self.misses = misses;
-        self.column(&paths::timing("deadline_misses"), index, cumulative)?;
+            .take_while(|p| all || p.tick <= r.tick)
+            .count();
+        for p in self.pending.drain(..due).collect::<Vec<_>>() {
+            if let Some(state) = self.lane.on_event(&p.text) {
+                self.state(paths::CONTROLLER_ACTIVE, p.tick, p.sim_time_s, &state)?;
+            }
+            if let Some(kind) = timeline::mark_of(&p.text) {
+                self.marks(r, kind)?;
+            }
+        }
         Ok(())
+    }
+
+    /// A marker of `kind` on every tracking plot (at the reference) and input plot (at the
+    /// applied input), at record `r`'s tick.
+    fn marks(&mut self, r: &TickRecord, kind: Mark) -> Sent {
+        self.time(r.tick, r.sim_time_s);
+        let mut at = r.reference_ftps.to_vec();
+        at.extend(r.applied_rad.iter().map(|u| u.to_degrees()));
+        for (plot, y) in paths::marked_plots().iter().zip(at) {
+            let path = paths::mark(plot, kind);
+            if self.styled_marks.insert(path.clone()) {
+                style::mark(&self.rec, &path, kind)?;
+            }
+            self.rec.log(path, &Scalars::new([y]))?;
+        }
+        Ok(())
+    }
+
+    fn state(&self, path: &str, tick: u64, sim_time_s: f64, state: &str) -> Sent {
+        self.time(tick, sim_time_s);
+        self.rec.log(path, &StateChange::single(state))
+    }
+
+    fn text(&self, tick: u64, sim_time_s: f64, text: &str, level: &str) -> Sent {
+        self.time(tick, sim_time_s);
+        self.rec
+            .log(paths::EVENTS, &rerun::TextLog::new(text).with_level(level))
     }
 
     /// The vehicle and the target in 3-D, and every `PATH_EVERY_TICKS` ticks the paths.
-    fn send_positions(
-        &mut self,
-        b: &[TickRecord],
-        index: &[TimeColumn; 2],
-    ) -> Result<(), RecordingStreamError> {
+    fn send_positions(&mut self, b: &[TickRecord]) -> Sent {
+        let index = super::columns::index(b.iter());
         let positions = b.iter().map(|r| f32x3(r.position_world_ft));
         self.rec.send_columns(
             paths::VEHICLE,
@@ -206,14 +173,13 @@ impl Writer {
         let targets = b.iter().map(|r| f32x3(r.target_world_ft));
         self.rec.send_columns(
             paths::TARGET,
-            index.clone(),
+            index,
             Points3D::new(targets).columns_of_unit_batches()?,
         )?;
         for r in b {
             self.reference.push(r.tick, f32x3(r.target_world_ft));
             self.vehicle.push(r.tick, f32x3(r.position_world_ft));
             self.ticks += 1;
-            self.last = Some((r.tick, r.sim_time_s));
             if r.tick.is_multiple_of(PATH_EVERY_TICKS) {
                 self.send_paths(r.tick, r.sim_time_s)?;
             }
@@ -221,7 +187,7 @@ impl Writer {
         Ok(())
     }
 
-    fn send_paths(&mut self, tick: u64, sim_time_s: f64) -> Result<(), RecordingStreamError> {
+    fn send_paths(&mut self, tick: u64, sim_time_s: f64) -> Sent {
         self.time(tick, sim_time_s);
         self.rec.log(
             paths::REFERENCE_PATH,
@@ -235,30 +201,35 @@ impl Writer {
         Ok(())
     }
 
-    fn event(
-        &mut self,
-        sim_time_s: f64,
-        tick: u64,
-        text: &str,
-    ) -> Result<(), RecordingStreamError> {
+    fn event(&mut self, sim_time_s: f64, tick: u64, text: &str) -> Sent {
         // Not a flush of the batch: an event has its own time stamps, and a flush here put a
         // burst of encoding on the tick of every swap and fault.
-        self.time(tick, sim_time_s);
-        let level = if text.starts_with("fault") || text.starts_with("restart") {
-            rerun::TextLogLevel::WARN
-        } else {
-            rerun::TextLogLevel::INFO
+        let kind = timeline::mark_of(text);
+        let level = match kind {
+            Some(Mark::Fault | Mark::Restart | Mark::Trip) => TextLogLevel::WARN,
+            _ => TextLogLevel::INFO,
         };
-        self.rec
-            .log(paths::EVENTS, &rerun::TextLog::new(text).with_level(level))
+        self.text(tick, sim_time_s, text, level)?;
+        // In tick order: the events of a tick come in order, and a tick's after the last's.
+        let at = self.pending.partition_point(|p| p.tick <= tick);
+        self.pending.insert(
+            at,
+            Pending {
+                tick,
+                sim_time_s,
+                text: text.to_owned(),
+            },
+        );
+        Ok(())
     }
 
-    fn finish(&mut self, dropped: u64) -> Result<(), RecordingStreamError> {
+    fn finish(&mut self, dropped: u64) -> Sent {
         self.flush()?;
-        if let Some((tick, t)) = self.last
-            && self.paths_sent_at != Some(tick)
-        {
-            self.send_paths(tick, t)?;
+        if let Some(last) = self.last.take() {
+            self.apply_pending(&last, true)?;
+            if self.paths_sent_at != Some(last.tick) {
+                self.send_paths(last.tick, last.sim_time_s)?;
+            }
         }
         let props = rerun::AnyValues::default()
             .with_component::<rerun::components::Text>("ticks", [self.ticks.to_string()])
@@ -268,17 +239,12 @@ impl Writer {
 }
 
 /// The thread's body: until `Finish` or until the sender is gone.
-pub(super) fn run(opened: Opened, rx: &Receiver<Msg>) -> Result<VizReport, VizError> {
-    let mut w = Writer {
-        rec: opened.rec.clone(),
-        batch: Vec::with_capacity(MAX_BATCH),
-        reference: Trace::default(),
-        vehicle: Trace::default(),
-        misses: 0,
-        ticks: 0,
-        last: None,
-        paths_sent_at: None,
-    };
+pub(super) fn run(
+    opened: Opened,
+    rx: &Receiver<Msg>,
+    controller: &str,
+) -> Result<VizReport, VizError> {
+    let mut w = Writer::new(opened.rec.clone(), controller);
     let every = if opened.saved_to.is_some() {
         FILE_FLUSH_EVERY
     } else {
