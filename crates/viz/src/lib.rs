@@ -137,6 +137,7 @@ enum Msg {
     Event {
         sim_time_s: f64,
         tick: u64,
+        kind: record::EventKind,
         text: String,
     },
     Finish {
@@ -244,14 +245,17 @@ impl Viz {
         }
     }
 
-    /// A text entry on `events` at (`sim_time_s`, `tick`): start, swap, fault, restart, stop.
-    /// A swap's flip, a fault, a death, a restart and a safety trip also get a marker on the
-    /// tracking and input plots, and the controller lane follows swaps, deaths and restarts
-    /// (see `timeline.rs` for the phrases read). Never blocks; a full queue drops it (counted).
-    pub fn event(&mut self, sim_time_s: f64, tick: u64, text: &str) {
+    /// A text entry at (`sim_time_s`, `tick`): on `events/safety` for the safety net's, on
+    /// `events` for the others (start, swap, fault, restart, stop); faults, deaths and the
+    /// safety net's at warning level. A swap's flip, a fault, a death, a restart and a safety
+    /// trip also get a marker on the tracking and input plots, and the controller lane follows
+    /// swaps, deaths, restarts and fallbacks (`timeline.rs` says which kinds and phrases are
+    /// read). Never blocks; a full queue drops it (counted).
+    pub fn event(&mut self, sim_time_s: f64, tick: u64, kind: record::EventKind, text: &str) {
         self.offer(Msg::Event {
             sim_time_s,
             tick,
+            kind,
             text: text.to_owned(),
         });
     }

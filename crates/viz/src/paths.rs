@@ -23,6 +23,9 @@ pub const EVENTS: &str = "events";
 pub const CONTROLLER_ACTIVE: &str = "controller/active";
 /// Which sensor channels are dropped ("ok" when none), as a state timeline.
 pub const SENSORS_DROPOUT: &str = "sensors/dropout";
+/// The safety net's events (under [`EVENTS`], so the events pane shows them too): its warm
+/// fallback started, a trip with its limit, value and tick. Only in runs with a safety net.
+pub const SAFETY_EVENTS: &str = "events/safety";
 
 /// Velocity axes, in [`record::TickRecord`] order; also the sensor channels.
 pub(crate) const AXES: [&str; 3] = ["u", "v", "w"];
@@ -130,7 +133,7 @@ pub enum Mark {
     Restart,
     /// A sensor dropout started or ended.
     Dropout,
-    /// The safety net tripped (text events starting with "safety" or "trip").
+    /// The safety net tripped (a safety event naming the limit it went beyond).
     Trip,
 }
 

@@ -2,26 +2,30 @@
 //! by name), when the sensors drop out (a lane, and an event where a dropout starts and where
 //! it ends), and which events get a marker on the plots.
 //!
-//! The supervisor's events are text (`supervisor::rig::RigOutput::Event`); the phrases read
-//! here are the ones it writes: `start: controller NAME`, `swap A -> B started (controller-N)`,
-//! `swap A -> B: controller-N active` (the flip), `fault: SIGKILL NAME`, `NAME died (…)`,
-//! `restarted NAME`. Events starting with `safety` or `trip` are the safety net's trips.
+//! The markers follow the events' [`EventKind`]: a fault, a death (a fault marker) or a restart
+//! (a death event `restarted NAME`), a swap's flip (`swap A -> B: controller-N active`), the
+//! safety net's trips (`safety: LIMIT V beyond B at tick K: …`). The lane reads the names the
+//! supervisor writes (`supervisor::rig`): `swap A -> B started (controller-N)`, `safety:
+//! fallback NAME (controller-N) started, warm`, `controller-N died (…)`, `restarted
+//! controller-N`.
 
 use super::paths::Mark;
+use record::EventKind;
 use std::collections::BTreeMap;
 
-/// The marker an event's text asks for, if any.
-pub(crate) fn mark_of(text: &str) -> Option<Mark> {
-    if text.starts_with("swap ") && text.ends_with(" active") {
-        Some(Mark::Swap)
-    } else if text.starts_with("fault") || text.contains(" died") {
-        Some(Mark::Fault)
-    } else if text.starts_with("restarted ") {
-        Some(Mark::Restart)
-    } else if text.starts_with("safety") || text.starts_with("trip") {
-        Some(Mark::Trip)
-    } else {
-        None
+/// The marker an event asks for, if any.
+pub(crate) fn mark_of(kind: EventKind, text: &str) -> Option<Mark> {
+    match kind {
+        EventKind::Swap => {
+            (text.starts_with("swap ") && text.ends_with(" active")).then_some(Mark::Swap)
+        }
+        EventKind::Fault => Some(Mark::Fault),
+        EventKind::Death if text.starts_with("restarted ") => Some(Mark::Restart),
+        EventKind::Death => Some(Mark::Fault),
+        // A trip names the limit it went beyond; the fallback's start and the standby's exit
+        // are no trips.
+        EventKind::Safety => text.contains(" beyond ").then_some(Mark::Trip),
+        EventKind::Run | EventKind::Note => None,
     }
 }
 
@@ -44,6 +48,13 @@ fn swap_target(text: &str) -> Option<(u32, &str)> {
         return Some((controller_id(tail)?, name));
     }
     let (name, tail) = to.split_once(": ")?;
+    Some((controller_id(tail)?, name))
+}
+
+/// The safety net's fallback: its id and name (`safety: fallback NAME (controller-N) started`).
+fn fallback_target(text: &str) -> Option<(u32, &str)> {
+    let rest = text.strip_prefix("safety: fallback ")?;
+    let (name, tail) = rest.split_once(" (")?;
     Some((controller_id(tail)?, name))
 }
 
@@ -89,7 +100,7 @@ impl ControllerLane {
     /// An event: the lane's new state if it changes it (the active controller died, or came
     /// back). A swap only names its controller: the records say when it flies.
     pub(crate) fn on_event(&mut self, text: &str) -> Option<String> {
-        if let Some((id, name)) = swap_target(text) {
+        if let Some((id, name)) = swap_target(text).or_else(|| fallback_target(text)) {
             self.names.insert(id, name.to_owned());
             return None;
         }
@@ -184,21 +195,42 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_supervisors_texts_get_their_marks() {
+    fn the_supervisors_events_get_their_marks() {
+        use EventKind::*;
         let cases = [
-            ("start: controller lqi", None),
-            ("swap lqi -> hinf started (controller-2)", None),
-            ("swap lqi -> hinf: controller-2 active", Some(Mark::Swap)),
-            ("swap lqi -> hinf refused: the design failed", None),
-            ("fault: SIGKILL controller-1", Some(Mark::Fault)),
-            ("controller-1 died (signal: 9 (SIGKILL))", Some(Mark::Fault)),
-            ("estimator died (exit status: 1)", Some(Mark::Fault)),
-            ("restarted controller-1", Some(Mark::Restart)),
-            ("safety: attitude limit, hover hold", Some(Mark::Trip)),
-            ("stop: 100 ticks", None),
+            (Run, "start: controller lqi", None),
+            (Swap, "swap lqi -> hinf started (controller-2)", None),
+            (
+                Swap,
+                "swap lqi -> hinf: controller-2 active",
+                Some(Mark::Swap),
+            ),
+            (Swap, "swap lqi -> hinf refused: the design failed", None),
+            (Fault, "fault: SIGKILL controller-1", Some(Mark::Fault)),
+            (
+                Death,
+                "controller-1 died (signal: 9 (SIGKILL))",
+                Some(Mark::Fault),
+            ),
+            (Death, "estimator died (exit status: 1)", Some(Mark::Fault)),
+            (Death, "restarted controller-1", Some(Mark::Restart)),
+            (
+                Safety,
+                "safety: fallback lqi (controller-3) started, warm",
+                None,
+            ),
+            (
+                Safety,
+                "safety: attitude 0.7000 beyond 0.6 at tick 812: controller-2 (hinf) -> \
+                 controller-3 (lqi), the fallback",
+                Some(Mark::Trip),
+            ),
+            (Safety, "safety: the standby controller-3 exited", None),
+            (Note, "q pressed: stopping", None),
+            (Run, "stop: 100 ticks", None),
         ];
-        for (text, want) in cases {
-            assert_eq!(mark_of(text), want, "{text}");
+        for (kind, text, want) in cases {
+            assert_eq!(mark_of(kind, text), want, "{text}");
         }
     }
 
@@ -226,6 +258,13 @@ mod tests {
             lane.on_record(3).as_deref(),
             Some("controller-3"),
             "unnamed"
+        );
+        let fallback = "safety: fallback lqi (controller-4) started, warm";
+        assert_eq!(lane.on_event(fallback), None);
+        assert_eq!(
+            lane.on_record(4).as_deref(),
+            Some("lqi"),
+            "the fallback flies"
         );
     }
 

@@ -9,7 +9,7 @@ use super::paths::{self, Mark};
 use super::sink::Opened;
 use super::timeline::{self, ControllerLane, Dropouts};
 use super::{Msg, VizError, VizReport, style};
-use record::TickRecord;
+use record::{EventKind, TickRecord};
 use rerun::{
     LineStrips3D, Points3D, RecordingStream, RecordingStreamError, Scalars, StateChange,
     TextLogLevel,
@@ -39,6 +39,7 @@ type Sent = Result<(), RecordingStreamError>;
 struct Pending {
     tick: u64,
     sim_time_s: f64,
+    kind: EventKind,
     text: String,
 }
 
@@ -106,7 +107,13 @@ impl Writer {
         if let Some(change) = self.dropouts.on_record(r.sim_time_s, r.dropped_mask) {
             self.state(paths::SENSORS_DROPOUT, r.tick, r.sim_time_s, &change.state)?;
             for text in &change.texts {
-                self.text(r.tick, r.sim_time_s, text, TextLogLevel::WARN)?;
+                self.text(
+                    paths::EVENTS,
+                    r.tick,
+                    r.sim_time_s,
+                    text,
+                    TextLogLevel::WARN,
+                )?;
             }
             if !change.texts.is_empty() {
                 self.marks(r, Mark::Dropout)?;
@@ -127,7 +134,7 @@ impl Writer {
             if let Some(state) = self.lane.on_event(&p.text) {
                 self.state(paths::CONTROLLER_ACTIVE, p.tick, p.sim_time_s, &state)?;
             }
-            if let Some(kind) = timeline::mark_of(&p.text) {
+            if let Some(kind) = timeline::mark_of(p.kind, &p.text) {
                 self.marks(r, kind)?;
             }
         }
@@ -155,10 +162,10 @@ impl Writer {
         self.rec.log(path, &StateChange::single(state))
     }
 
-    fn text(&self, tick: u64, sim_time_s: f64, text: &str, level: &str) -> Sent {
+    fn text(&self, path: &str, tick: u64, sim_time_s: f64, text: &str, level: &str) -> Sent {
         self.time(tick, sim_time_s);
         self.rec
-            .log(paths::EVENTS, &rerun::TextLog::new(text).with_level(level))
+            .log(path, &rerun::TextLog::new(text).with_level(level))
     }
 
     /// The vehicle and the target in 3-D, and every `PATH_EVERY_TICKS` ticks the paths.
@@ -201,15 +208,19 @@ impl Writer {
         Ok(())
     }
 
-    fn event(&mut self, sim_time_s: f64, tick: u64, text: &str) -> Sent {
+    fn event(&mut self, sim_time_s: f64, tick: u64, kind: EventKind, text: &str) -> Sent {
         // Not a flush of the batch: an event has its own time stamps, and a flush here put a
         // burst of encoding on the tick of every swap and fault.
-        let kind = timeline::mark_of(text);
         let level = match kind {
-            Some(Mark::Fault | Mark::Restart | Mark::Trip) => TextLogLevel::WARN,
-            _ => TextLogLevel::INFO,
+            EventKind::Fault | EventKind::Death | EventKind::Safety => TextLogLevel::WARN,
+            EventKind::Run | EventKind::Swap | EventKind::Note => TextLogLevel::INFO,
         };
-        self.text(tick, sim_time_s, text, level)?;
+        let path = if kind == EventKind::Safety {
+            paths::SAFETY_EVENTS
+        } else {
+            paths::EVENTS
+        };
+        self.text(path, tick, sim_time_s, text, level)?;
         // In tick order: the events of a tick come in order, and a tick's after the last's.
         let at = self.pending.partition_point(|p| p.tick <= tick);
         self.pending.insert(
@@ -217,6 +228,7 @@ impl Writer {
             Pending {
                 tick,
                 sim_time_s,
+                kind,
                 text: text.to_owned(),
             },
         );
@@ -265,8 +277,9 @@ pub(super) fn run(
             Ok(Msg::Event {
                 sim_time_s,
                 tick,
+                kind,
                 text,
-            }) => w.event(sim_time_s, tick, &text),
+            }) => w.event(sim_time_s, tick, kind, &text),
             Ok(Msg::Finish { dropped: d }) => {
                 dropped = d;
                 break Ok(());
