@@ -13,7 +13,7 @@ Pillow; the viewer is that rerun-sdk's `rerun` binary. Debian packages: `xvfb` (
 What it does:
   1. Reads the blueprint stored in the `.rrd` (`rerun.experimental.RrdReader`): the container
      tree (horizontal/vertical, shares) and the views (name, class, origin). The pane map is
-     computed from it, so it follows the blueprint that `crates/viz/src/style.rs`
+     computed from it, so it follows the blueprint that `crates/viz/src/layout.rs`
      builds: there is no copy of the layout here to keep in sync.
   2. Starts `Xvfb -displayfd` (a free display) at --size, without the Composite extension (with
      it the viewer's 32-bit window stays black on the screen), then the viewer on it with
