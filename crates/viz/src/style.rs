@@ -219,7 +219,7 @@ fn inputs(rec: &RecordingStream) -> RecordingStreamResult<()> {
             color(c),
             2.0,
         )?;
-        // Faded like the measurement: the servo's demand is drawn behind what it applied.
+        // Thin and faded like the measurement: what the servo applied reads through its demand.
         let [r, g, b] = c;
         let demand = Color::from_unmultiplied_rgba(r, g, b, SERVO_DEMAND_ALPHA);
         let name = format!("{input} servo demand (deg)");
