@@ -31,8 +31,8 @@ fn tracking(views: &mut TimeViews, axis: &str) -> ContainerLike {
 }
 
 /// An input plot: the applied input, its markers and limits, and the servo's demand (thin and
-/// faded, so the applied input reads through it). No legend: at a quarter of the width it would cover a
-/// third of the plot, and the title names what is drawn.
+/// faded, so the applied input reads through it). No legend: at a quarter of the width it
+/// would cover a third of the plot, and the title names what is drawn.
 fn input(views: &mut TimeViews, input: &str) -> ContainerLike {
     let origin = format!("/{}", paths::control(input));
     let view = TimeSeriesView::new(format!("{input} applied (deg), servo demand faded"))
