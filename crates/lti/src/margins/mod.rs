@@ -23,7 +23,8 @@
 //!   `f = (1 + (1 − σ)/2·δ)/(1 − (1 + σ)/2·δ)`, |δ| < α, with skew σ (0: balanced,
 //!   1: `α = 1/‖S‖∞`, −1: `α = 1/‖T‖∞`); `α = 1/‖S + (σ − 1)/2‖∞` for one loop and
 //!   `α = 1/sup_ω μ_Δ(S(jω) + (σ − 1)/2·I)` for simultaneous independent gains in all loops
-//!   (Δ complex diagonal).
+//!   (Δ complex diagonal); for a subset J of one side's loops (the others closed),
+//!   `α = 1/sup_ω μ_Δ(S_JJ(jω) + (σ − 1)/2·I)` ([`multiloop_disk_margin_channels`]).
 //! * Units are in the names: frequencies `_rad_s`, phases `_deg`, delays `_s` and `_samples`.
 //!
 //! Every analysis first checks that the closed loop is stable ([`closed_loop_stability`]) and
@@ -45,7 +46,7 @@ pub use interconnect::{
     ClosedLoopStability, closed_loop, closed_loop_stability, loop_transfer, sensitivity,
 };
 pub use mu::{MuBound, mu_upper_bound};
-pub use multiloop::{MultiloopDiskMargin, multiloop_disk_margin};
+pub use multiloop::{MultiloopDiskMargin, multiloop_disk_margin, multiloop_disk_margin_channels};
 
 use crate::{Result, StateSpace};
 
@@ -63,16 +64,20 @@ pub enum Side {
 pub struct SideMargins {
     /// Which side.
     pub side: Side,
+    /// The loops analysed (plant input or output indices, increasing): every loop of the side,
+    /// or the subset given to [`side_margins_channels`].
+    pub channels: Vec<usize>,
     /// Classical margins of each loop, loop-at-a-time.
     pub classical: Vec<ClassicalMargins>,
     /// Disk margin of each loop, loop-at-a-time.
     pub disk: Vec<DiskMargin>,
-    /// The simultaneous disk margin of all loops at this side.
+    /// The simultaneous disk margin of the loops `channels` (all loops of the side, or the
+    /// subset), the side's other loops closed.
     pub multiloop: MultiloopDiskMargin,
 }
 
 /// All margins at one side: [`classical_margins_all`], [`disk_margins`] and
-/// [`multiloop_disk_margin`] with skew `skew`.
+/// [`multiloop_disk_margin`] with skew `skew`, every loop of the side.
 ///
 /// # Errors
 /// As those functions.
@@ -90,10 +95,51 @@ pub struct SideMargins {
 /// # Ok::<(), lti::LtiError>(())
 /// ```
 pub fn side_margins(p: &StateSpace, k: &StateSpace, side: Side, skew: f64) -> Result<SideMargins> {
+    let (m, q) = interconnect::check_pair(p, k)?;
+    let all: Vec<usize> = (0..if side == Side::Input { m } else { q }).collect();
+    side_margins_channels(p, k, side, &all, skew)
+}
+
+/// [`side_margins`] of the loops `channels` only: their classical and disk margins
+/// loop-at-a-time (every other loop closed, as always) and their simultaneous margin
+/// ([`multiloop_disk_margin_channels`]: the side's other loops closed and unperturbed).
+///
+/// # Errors
+/// [`LtiError::Argument`](crate::LtiError::Argument) for a bad channel list (empty, not
+/// increasing, out of range), and as [`side_margins`].
+///
+/// ```
+/// use lti::{StateSpace, margins::{Side, side_margins_channels}};
+/// use nalgebra::DMatrix;
+/// // P = I/s (2 loops, gains 1 and 3), K = −I: loop 1 alone, PM 90° at 3 rad/s.
+/// let p = StateSpace::continuous(DMatrix::zeros(2, 2), DMatrix::identity(2, 2), DMatrix::from_diagonal(&nalgebra::dvector![1.0, 3.0]))?;
+/// let k = StateSpace::new(DMatrix::zeros(0, 0), DMatrix::zeros(0, 2), DMatrix::zeros(2, 0), -DMatrix::identity(2, 2), lti::Domain::Continuous)?;
+/// let one = side_margins_channels(&p, &k, Side::Output, &[1], 0.0)?;
+/// assert_eq!(one.channels, vec![1]);
+/// assert!((one.classical[0].gain_crossover_rad_s.expect("a crossover") - 3.0).abs() < 1e-12);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn side_margins_channels(
+    p: &StateSpace,
+    k: &StateSpace,
+    side: Side,
+    channels: &[usize],
+    skew: f64,
+) -> Result<SideMargins> {
+    let multiloop = multiloop_disk_margin_channels(p, k, side, channels, skew)?;
+    let classical = channels
+        .iter()
+        .map(|&j| classical_margins(p, k, side, j))
+        .collect::<Result<Vec<_>>>()?;
+    let disk = channels
+        .iter()
+        .map(|&j| disk_margin(p, k, side, j, skew))
+        .collect::<Result<Vec<_>>>()?;
     Ok(SideMargins {
         side,
-        classical: classical_margins_all(p, k, side)?,
-        disk: disk_margins(p, k, side, skew)?,
-        multiloop: multiloop_disk_margin(p, k, side, skew)?,
+        channels: channels.to_vec(),
+        classical,
+        disk,
+        multiloop,
     })
 }

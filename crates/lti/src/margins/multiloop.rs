@@ -6,10 +6,10 @@ use super::{
     classical::sensitivity_peak,
     disk::{DiskMargin, shifted, skew_offset},
     freq,
-    interconnect::{check_pair, require_stable, sensitivity, sensitivity_entry},
+    interconnect::{check_channel, check_pair, require_stable, sensitivity, sensitivity_entry},
     mu::{mu_upper_bound, osborne_bound},
 };
-use crate::{Domain, Result, StateSpace, norms};
+use crate::{Domain, LtiError, Result, StateSpace, norms};
 use nalgebra::DVector;
 
 /// Grid points whose bound is within this fraction of the best are refined too (at most
@@ -80,14 +80,59 @@ pub fn multiloop_disk_margin(
     side: Side,
     skew: f64,
 ) -> Result<MultiloopDiskMargin> {
-    let offset = skew_offset(skew)?;
-    require_stable("multi-loop disk margin", p, k)?;
     let (m_in, q_out) = check_pair(p, k)?;
     let loops = if side == Side::Input { m_in } else { q_out };
-    let m = shifted(&sensitivity(p, k, side)?, offset)?;
+    let all: Vec<usize> = (0..loops).collect();
+    multiloop_disk_margin_channels(p, k, side, &all, skew)
+}
+
+/// The simultaneous disk margin of the loops `channels` at `side`, every other loop at that
+/// side closed and unperturbed, with skew `skew`.
+///
+/// * `α = 1/sup_ω μ_Δ(M_JJ(jω))`: `M_JJ` is the block of `S + (σ − 1)/2·I` on the rows and
+///   columns `channels` (J). The loop broken at J with the other loops closed has
+///   `(I + L_J)⁻¹ = S_JJ` (the block of the whole side's sensitivity), so a disk gain in each
+///   loop of J at once is tolerated iff `det(I − M_JJ Δ) ≠ 0` for the Δ of the disk. Use:
+///   a controller that measures more than the outputs of interest (a state feedback measures
+///   every state; perturb only the sensed ones).
+/// * `channels` must be non-empty, strictly increasing and below the number of loops at
+///   `side`; all of them gives [`multiloop_disk_margin`], one gives that loop's
+///   loop-at-a-time [`super::disk_margin`] (up to the grid: its peak is on it).
+/// * Algorithm, guarantee and reference: as [`multiloop_disk_margin`], on `M_JJ` (the grid
+///   adds each loop of J's own disk-margin peak).
+///
+/// # Errors
+/// [`crate::LtiError::Argument`] for a bad channel list, and as [`multiloop_disk_margin`].
+///
+/// ```
+/// use lti::{Domain, StateSpace, margins::{Side, disk_margins, multiloop_disk_margin_channels}};
+/// use nalgebra::DMatrix;
+/// // Three decoupled loops 1/(s + 1), 4/(s + 1), 9/(s + 1) with K = −I: the simultaneous
+/// // margin of loops 0 and 1 alone is the smaller of their two loop-at-a-time margins.
+/// let a = -DMatrix::identity(3, 3);
+/// let c = DMatrix::from_diagonal(&nalgebra::dvector![1.0, 4.0, 9.0]);
+/// let p = StateSpace::continuous(a, DMatrix::identity(3, 3), c)?;
+/// let k = StateSpace::new(DMatrix::zeros(0, 0), DMatrix::zeros(0, 3), DMatrix::zeros(3, 0), -DMatrix::identity(3, 3), Domain::Continuous)?;
+/// let each = disk_margins(&p, &k, Side::Output, 0.0)?;
+/// let two = multiloop_disk_margin_channels(&p, &k, Side::Output, &[0, 1], 0.0)?;
+/// assert!((two.disk.alpha - each[1].alpha).abs() < 1e-9 * each[1].alpha);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn multiloop_disk_margin_channels(
+    p: &StateSpace,
+    k: &StateSpace,
+    side: Side,
+    channels: &[usize],
+    skew: f64,
+) -> Result<MultiloopDiskMargin> {
+    let offset = skew_offset(skew)?;
+    let (m_in, q_out) = check_pair(p, k)?;
+    check_channels(side, channels, m_in, q_out)?;
+    require_stable("multi-loop disk margin", p, k)?;
+    let m = shifted(&block(&sensitivity(p, k, side)?, channels)?, offset)?;
     let unstructured = norms::hinf_norm_stable(&m)?;
     let mut extra = vec![0.0, unstructured.peak_frequency_rad_s];
-    for j in 0..loops {
+    for &j in channels {
         let mj = shifted(&sensitivity_entry(p, k, side, j)?, offset)?;
         extra.push(sensitivity_peak(&mj)?.0);
     }
@@ -117,6 +162,38 @@ pub fn multiloop_disk_margin(
         unstructured_alpha: 1.0 / unstructured.value,
         evaluations: search.evaluations,
     })
+}
+
+/// Checks a channel list: non-empty, strictly increasing, each a loop at `side`.
+fn check_channels(side: Side, channels: &[usize], m: usize, q: usize) -> Result<()> {
+    let bad = |value: f64, reason: &'static str| {
+        Err(LtiError::Argument {
+            name: "channels",
+            value,
+            reason,
+        })
+    };
+    if channels.is_empty() {
+        return bad(0.0, "must name at least one loop");
+    }
+    if let Some(w) = channels.windows(2).find(|w| w[1] <= w[0]) {
+        return bad(w[1] as f64, "must be strictly increasing (each loop once)");
+    }
+    for &j in channels {
+        check_channel(side, j, m, q)?;
+    }
+    Ok(())
+}
+
+/// The block of a square system on the inputs and outputs `channels`.
+fn block(sys: &StateSpace, channels: &[usize]) -> Result<StateSpace> {
+    StateSpace::new(
+        sys.a().clone(),
+        sys.b().select_columns(channels),
+        sys.c().select_rows(channels),
+        sys.d().select_rows(channels).select_columns(channels),
+        sys.domain(),
+    )
 }
 
 struct Search<'a> {

@@ -2,6 +2,7 @@
 //! frequency response and closed-loop A written out again here, independently of
 //! `lti::margins`.
 
+pub mod channels;
 pub mod closed_form;
 pub mod invariants;
 
