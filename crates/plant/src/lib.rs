@@ -13,7 +13,8 @@ pub mod sensor;
 pub mod servo;
 pub mod sim;
 pub mod source;
+pub mod uncertain;
 
 pub use model::{R50Model, Structure};
-pub use params::ModelParams;
+pub use params::{ModelParams, ParamEntry, Section};
 pub use source::{ModelFileError, load_model};

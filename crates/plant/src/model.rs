@@ -79,8 +79,8 @@ impl R50Model {
     /// Only if the parameters were not validated (non-finite values give [`LtiError::NonFinite`]).
     pub fn from_params(p: &ModelParams) -> Result<Self, LtiError> {
         use ix::*;
-        let v = |s: &toml::Spanned<f64>| *s.get_ref();
-        let g = v(&p.gravity_ftps2);
+        let v = |s: &toml::Spanned<crate::uncertain::Param>| s.get_ref().value;
+        let g = *p.gravity_ftps2.get_ref();
         let (u0, v0, w0) = (v(&p.trim.u0_ftps), v(&p.trim.v0_ftps), v(&p.trim.w0_ftps));
         let f = &p.fuselage;
         let ro = &p.rotor;

@@ -1,9 +1,82 @@
 //! The model parameter file: the R-50 stability derivatives, time constants and trim, read with
-//! serde from TOML (`deny_unknown_fields`) and validated with the line of every value kept.
+//! serde from TOML (`deny_unknown_fields`) and validated with the line of every value kept. Any
+//! parameter may carry a range ([`crate::uncertain`]); [`ModelParams::parameters`] lists them
+//! by section and [`ModelParams::with_values`] sets some to other values (a perturbed plant).
 
 use crate::config_file::ConfigFileError as ModelFileError;
-use serde::Deserialize;
+use crate::uncertain::Param;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use toml::Spanned;
+
+/// A section (TOML table) of a model file: the groups its parameters come in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Section {
+    /// `[trim]`: the trim velocity.
+    Trim,
+    /// `[fuselage]`: fuselage force and moment derivatives.
+    Fuselage,
+    /// `[rotor]`: main-rotor flapping (τf, coupling and control derivatives).
+    Rotor,
+    /// `[stabilizer_bar]`: the stabilizer bar (τs, Clon, Dlat).
+    StabilizerBar,
+    /// `[heave]`: Zw, Zcol.
+    Heave,
+    /// `[yaw]`: yaw and the yaw damper.
+    Yaw,
+    /// `[hover_coupling]`: the hover structure's extra terms.
+    HoverCoupling,
+}
+
+impl Section {
+    /// Every section, in the file's order.
+    pub const ALL: [Section; 7] = [
+        Section::Trim,
+        Section::Fuselage,
+        Section::Rotor,
+        Section::StabilizerBar,
+        Section::Heave,
+        Section::Yaw,
+        Section::HoverCoupling,
+    ];
+
+    /// The table's name in the file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Section::Trim => "trim",
+            Section::Fuselage => "fuselage",
+            Section::Rotor => "rotor",
+            Section::StabilizerBar => "stabilizer_bar",
+            Section::Heave => "heave",
+            Section::Yaw => "yaw",
+            Section::HoverCoupling => "hover_coupling",
+        }
+    }
+}
+
+/// One parameter of a model file with where it sits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParamEntry {
+    /// Its section.
+    pub section: Section,
+    /// Its key in the section (Mettler's symbol, lower case, or a name with its unit).
+    pub name: &'static str,
+    /// Its value and range.
+    pub param: Param,
+}
+
+impl ParamEntry {
+    /// `section.name`, as errors and reports name it.
+    pub fn dotted(&self) -> String {
+        format!("{}.{}", self.section.name(), self.name)
+    }
+
+    /// Whether the value must stay positive (the time constants τf and τs).
+    pub fn must_be_positive(&self) -> bool {
+        matches!(self.name, "tau_f_s" | "tau_s_s")
+    }
+}
 
 /// Which equations the parameters feed (see docs/model.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -15,20 +88,26 @@ pub enum StructureName {
     Cruise,
 }
 
-/// A table's numeric fields with their names, for validation.
-type Fields<'a> = Vec<(&'static str, &'a Spanned<f64>)>;
+/// A table's parameters with their names, for validation and listing.
+type Fields<'a> = Vec<(&'static str, &'a Spanned<Param>)>;
 
-/// Declares a table of numeric parameters that keep their source spans, and lists its fields
-/// for validation, so a field is named once.
+/// Declares a table of parameters that keep their source spans, and lists its fields for
+/// validation, listing and setting, so a field is named once.
 macro_rules! param_table {
     ($(#[$meta:meta])* $name:ident { $($(#[$fmeta:meta])* $field:ident),* $(,)? }) => {
         $(#[$meta])*
         #[derive(Debug, Clone, Deserialize)]
         #[serde(deny_unknown_fields)]
-        pub struct $name { $($(#[$fmeta])* pub $field: Spanned<f64>,)* }
+        pub struct $name { $($(#[$fmeta])* pub $field: Spanned<Param>,)* }
         impl $name {
             fn fields(&self) -> Fields<'_> {
                 vec![$((stringify!($field), &self.$field)),*]
+            }
+            fn field_mut(&mut self, name: &str) -> Option<&mut Spanned<Param>> {
+                match name {
+                    $(stringify!($field) => Some(&mut self.$field),)*
+                    _ => None,
+                }
             }
         }
     };
@@ -200,40 +279,33 @@ impl ModelParams {
         let invalid = |field: String, span: std::ops::Range<usize>, message: String| {
             ModelFileError::invalid(text, path, field, span.start, message)
         };
-        let mut tables: Vec<(&str, Fields<'_>)> = vec![
-            ("", vec![("gravity_ftps2", &self.gravity_ftps2)]),
-            ("trim", self.trim.fields()),
-            ("fuselage", self.fuselage.fields()),
-            ("rotor", self.rotor.fields()),
-            ("stabilizer_bar", self.stabilizer_bar.fields()),
-            ("heave", self.heave.fields()),
-            ("yaw", self.yaw.fields()),
-        ];
-        if let Some(h) = &self.hover_coupling {
-            tables.push(("hover_coupling", h.fields()));
+        let g = *self.gravity_ftps2.get_ref();
+        if !(g.is_finite() && g > 0.0) {
+            return Err(invalid(
+                "gravity_ftps2".to_owned(),
+                self.gravity_ftps2.span(),
+                format!("{g} must be a positive finite number"),
+            ));
         }
-        for (table, fields) in tables {
-            for (name, value) in fields {
-                let dotted = if table.is_empty() {
-                    name.to_owned()
-                } else {
-                    format!("{table}.{name}")
+        for (section, fields) in self.sections() {
+            for (name, spanned) in fields {
+                let entry = ParamEntry {
+                    section,
+                    name,
+                    param: *spanned.get_ref(),
                 };
-                let v = *value.get_ref();
-                if !v.is_finite() {
-                    return Err(invalid(
-                        dotted,
-                        value.span(),
-                        format!("{v} is not a finite number"),
-                    ));
+                let fail = |message: String| Err(invalid(entry.dotted(), spanned.span(), message));
+                if let Some(message) = entry.param.problem() {
+                    return fail(message);
                 }
-                let must_be_positive = matches!(name, "tau_f_s" | "tau_s_s" | "gravity_ftps2");
-                if must_be_positive && v <= 0.0 {
-                    return Err(invalid(
-                        dotted,
-                        value.span(),
-                        format!("{v} must be positive"),
-                    ));
+                let [lo, _] = entry.param.interval();
+                if entry.must_be_positive() && lo <= 0.0 {
+                    let v = entry.param.value;
+                    return fail(if lo == v {
+                        format!("{v} must be positive")
+                    } else {
+                        format!("{v} must be positive over its whole range (it reaches {lo})")
+                    });
                 }
             }
         }
@@ -251,5 +323,74 @@ impl ModelParams {
             )),
             _ => Ok(()),
         }
+    }
+}
+
+impl ModelParams {
+    /// Each section present with its parameters, in the file's order.
+    fn sections(&self) -> Vec<(Section, Fields<'_>)> {
+        let mut out = vec![
+            (Section::Trim, self.trim.fields()),
+            (Section::Fuselage, self.fuselage.fields()),
+            (Section::Rotor, self.rotor.fields()),
+            (Section::StabilizerBar, self.stabilizer_bar.fields()),
+            (Section::Heave, self.heave.fields()),
+            (Section::Yaw, self.yaw.fields()),
+        ];
+        if let Some(h) = &self.hover_coupling {
+            out.push((Section::HoverCoupling, h.fields()));
+        }
+        out
+    }
+
+    /// Every parameter of the file (gravity, a constant, aside), section by section in the
+    /// file's order, with its value and range.
+    pub fn parameters(&self) -> Vec<ParamEntry> {
+        self.sections()
+            .into_iter()
+            .flat_map(|(section, fields)| {
+                fields.into_iter().map(move |(name, p)| ParamEntry {
+                    section,
+                    name,
+                    param: *p.get_ref(),
+                })
+            })
+            .collect()
+    }
+
+    /// These parameters with `values` (keyed `section.name`) in place of their nominal values,
+    /// ranges dropped from the ones set: a perturbed plant.
+    ///
+    /// # Errors
+    /// A sentence naming the first key that is no parameter of this file (or of its
+    /// structure), or a value that is not finite or makes a time constant non-positive.
+    pub fn with_values(&self, values: &BTreeMap<String, f64>) -> Result<Self, String> {
+        let mut out = self.clone();
+        for (key, &v) in values {
+            let slot = key
+                .split_once('.')
+                .and_then(|(section, name)| match section {
+                    "trim" => out.trim.field_mut(name),
+                    "fuselage" => out.fuselage.field_mut(name),
+                    "rotor" => out.rotor.field_mut(name),
+                    "stabilizer_bar" => out.stabilizer_bar.field_mut(name),
+                    "heave" => out.heave.field_mut(name),
+                    "yaw" => out.yaw.field_mut(name),
+                    "hover_coupling" => out.hover_coupling.as_mut()?.field_mut(name),
+                    _ => None,
+                });
+            let Some(slot) = slot else {
+                return Err(format!(
+                    "{key:?} is not a parameter of model {:?} (parameters are named section.name, e.g. rotor.ab)",
+                    self.name
+                ));
+            };
+            let positive = matches!(key.as_str(), "rotor.tau_f_s" | "stabilizer_bar.tau_s_s");
+            if !v.is_finite() || (positive && v <= 0.0) {
+                return Err(format!("{key} = {v}: not a valid value for it"));
+            }
+            *slot.get_mut() = Param::exact(v);
+        }
+        Ok(out)
     }
 }

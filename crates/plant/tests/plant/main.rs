@@ -7,3 +7,4 @@ mod gust_entry;
 mod model_check_values;
 mod plant_node;
 mod servo_sensor;
+mod uncertain_params;
