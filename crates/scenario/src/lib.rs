@@ -2,7 +2,8 @@
 //! ([`file`](mod@file)), the world-frame trajectory ([`trajectory`]) and the guidance that turns it into
 //! body-frame velocity references ([`guidance`]), the run's seeded noise ([`noise`]), the
 //! schedule of swaps, faults and restarts ([`schedule`]), the named controller programs
-//! ([`controllers`]), and the effective configuration with what is built from it — the
+//! ([`controllers`]), the uncertain parameters of `[uncertainty]` ([`uncertainty`]), and the
+//! effective configuration with what is built from it — the
 //! discrete model, the designs, the node logic ([`setup`]). The supervisor, every node process
 //! and the in-process loop build from the same [`RunConfig`], so they compute identical
 //! matrices.
@@ -15,6 +16,7 @@ pub mod noise;
 pub mod schedule;
 pub mod setup;
 pub mod trajectory;
+pub mod uncertainty;
 
 pub use file::{DEFAULT_SCENARIO, Scenario, ScenarioError, endpoint_problem};
 pub use setup::{RunConfig, Setup, SetupError};

@@ -23,6 +23,7 @@ use plant::sim::{INPUT_LIMIT_RAD, PlantSim, ProcessNoiseEntry};
 use plant::sim::{InstrumentError, Instruments};
 use plant::{ModelFileError, R50Model};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Everything a run needs to know, after overrides; passed to node processes as JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -75,6 +76,12 @@ pub struct RunConfig {
     /// The sensors (scenario `[sensor.*]`; default ideal).
     #[serde(default)]
     pub sensors: SensorBankSettings,
+    /// The flown plant's parameters where they differ from the model file's (`section.name` →
+    /// value; `helirig robust`'s uncertain plants): applied to the plant the flight steps
+    /// ([`Setup::plant_sim`]) only, never to the designs or the Kalman filter, which stay
+    /// those of the nominal model. Empty: the nominal plant flies.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub plant_overrides: BTreeMap<String, f64>,
 }
 
 impl RunConfig {
@@ -104,6 +111,7 @@ impl RunConfig {
                 .unwrap_or_default(),
             servos: s.servo.clone(),
             sensors: s.sensor.clone(),
+            plant_overrides: BTreeMap::new(),
         }
     }
 
@@ -153,6 +161,9 @@ pub enum SetupError {
     /// A servo's or a sensor's settings.
     #[error(transparent)]
     Instruments(Box<InstrumentError>),
+    /// `plant_overrides` names no parameter of the model, or gives a value it cannot take.
+    #[error("the flown plant's parameters: {0}")]
+    PlantOverride(String),
 }
 
 impl From<AtmosphereError> for SetupError {
@@ -170,8 +181,10 @@ impl From<InstrumentError> for SetupError {
 impl SetupError {
     /// Whether the user's input (a model file, a setting) is at fault rather than the numerics.
     pub fn is_user_error(&self) -> bool {
-        matches!(self, SetupError::Model(_) | SetupError::Instruments(_))
-            || matches!(self, SetupError::Atmosphere(e) if matches!(**e, AtmosphereError::Settings(_)))
+        matches!(
+            self,
+            SetupError::Model(_) | SetupError::Instruments(_) | SetupError::PlantOverride(_)
+        ) || matches!(self, SetupError::Atmosphere(e) if matches!(**e, AtmosphereError::Settings(_)))
     }
 }
 
@@ -180,12 +193,18 @@ impl SetupError {
 pub struct Setup {
     /// The effective configuration.
     pub config: RunConfig,
-    /// The model.
+    /// The model (nominal: the model file's values).
     pub model: R50Model,
+    /// The model file's parameters: nominal values and their ranges.
+    pub params: plant::ModelParams,
     /// Where the model file came from (for display).
     pub model_shown: String,
-    /// The discrete plant (F, G, H) at Ts.
+    /// The nominal discrete plant (F, G, H) at Ts, which the designs and the Kalman filter are
+    /// built on.
     pub plant: StateSpace,
+    /// The discrete plant the flight steps: `plant`, or the model with
+    /// `config.plant_overrides` applied.
+    pub plant_flown: StateSpace,
     /// The noise model the Kalman filter is designed for.
     pub noise_model: NoiseModel,
     /// The steady-state Kalman design.
@@ -226,20 +245,14 @@ impl Setup {
         };
         let kalman = estimator::kalman::design(&plant, &noise_model)
             .map_err(design_err("Kalman filter design"))?;
-        let gust_input = model
-            .discretize_gust_input(config.ts_s)
-            .map_err(design_err("the air's entry"))?;
-        let instruments = Instruments {
-            servos: config.servos.clone(),
-            sensors: config.sensors.clone(),
-        };
-        let plant_at_rest = PlantSim::new(&plant, process_entry(n.process_entry))
-            .with_instruments(gust_input, &instruments)?;
+        let (plant_flown, plant_at_rest) = flown_plant(config, &params, &model, &plant)?;
         let setup = Self {
             config: config.clone(),
             model,
+            params,
             model_shown,
             plant,
+            plant_flown,
             noise_model,
             kalman,
             plant_at_rest,
@@ -247,6 +260,25 @@ impl Setup {
         // The atmosphere's filters are built (and its settings checked) before anything flies.
         setup.atmosphere()?;
         Ok(setup)
+    }
+
+    /// This setup flying another plant: the nominal designs and Kalman filter, and the model
+    /// with `overrides` (`section.name` → value) applied to the plant the flight steps. Cheaper
+    /// than [`Setup::new`] with the overrides in the configuration (nothing is redesigned), and
+    /// equal to it.
+    ///
+    /// # Errors
+    /// [`SetupError::PlantOverride`] for an unknown parameter or a bad value, and the model's
+    /// discretization errors.
+    pub fn with_plant_overrides(
+        &self,
+        overrides: BTreeMap<String, f64>,
+    ) -> Result<Self, SetupError> {
+        let mut out = self.clone();
+        out.config.plant_overrides = overrides;
+        (out.plant_flown, out.plant_at_rest) =
+            flown_plant(&out.config, &self.params, &self.model, &self.plant)?;
+        Ok(out)
     }
 
     /// The run's atmosphere, `None` in calm air (no wind, turbulence or gust).
@@ -340,6 +372,46 @@ impl Setup {
             n.enabled,
         )
     }
+}
+
+/// The plant a flight of `config` steps: its discrete model and the plant at rest with the
+/// run's servos, sensors and the air's entry. Without overrides, the nominal `model` and
+/// `plant` (discretized once, so a nominal run flies bit for bit as before).
+fn flown_plant(
+    config: &RunConfig,
+    params: &plant::ModelParams,
+    model: &R50Model,
+    plant: &StateSpace,
+) -> Result<(StateSpace, PlantSim), SetupError> {
+    let design_err = |what: &'static str| {
+        move |source| SetupError::Design {
+            what: what.to_owned(),
+            source,
+        }
+    };
+    let perturbed;
+    let (model, discrete) = if config.plant_overrides.is_empty() {
+        (model, plant.clone())
+    } else {
+        let p = params
+            .with_values(&config.plant_overrides)
+            .map_err(SetupError::PlantOverride)?;
+        perturbed = R50Model::from_params(&p).map_err(design_err("flown model"))?;
+        let d = perturbed
+            .discretize(config.ts_s)
+            .map_err(design_err("flown model's discretization"))?;
+        (&perturbed, d)
+    };
+    let gust_input = model
+        .discretize_gust_input(config.ts_s)
+        .map_err(design_err("the air's entry"))?;
+    let instruments = Instruments {
+        servos: config.servos.clone(),
+        sensors: config.sensors.clone(),
+    };
+    let at_rest = PlantSim::new(&discrete, process_entry(config.noise.process_entry))
+        .with_instruments(gust_input, &instruments)?;
+    Ok((discrete, at_rest))
 }
 
 fn process_entry(e: NoiseEntry) -> ProcessNoiseEntry {

@@ -100,6 +100,11 @@ pub struct Scenario {
     /// Default: ideal (the true value plus the run's white noise).
     #[serde(default)]
     pub sensor: SensorBankSettings,
+    /// Relative ranges that widen groups of the model's parameters (`[uncertainty]`: `all`,
+    /// `control` or a model section, each a half-width in [0, 1)): read by `helirig robust`
+    /// only; every other verb flies the nominal model. Default: none beyond the model file's.
+    #[serde(default)]
+    pub uncertainty: Option<Spanned<crate::uncertainty::UncertaintySettings>>,
 }
 
 fn default_realtime() -> Spanned<RealtimeSettings> {
@@ -304,6 +309,14 @@ impl Scenario {
     /// The trajectory.
     pub fn reference(&self) -> &Reference {
         self.reference.get_ref()
+    }
+
+    /// The `[uncertainty]` groups (none if the scenario has no such table).
+    pub fn uncertainty(&self) -> crate::uncertainty::UncertaintySettings {
+        self.uncertainty
+            .as_ref()
+            .map(|u| u.get_ref().clone())
+            .unwrap_or_default()
     }
 
     /// The guidance settings (defaults if the scenario has no `[guidance]`).

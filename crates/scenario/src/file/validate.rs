@@ -11,7 +11,19 @@ impl Scenario {
         self.check_noise_and_faults(text)?;
         self.check_controllers(text)?;
         self.check_realtime()?;
-        self.check_air_and_instruments(text)
+        self.check_air_and_instruments(text)?;
+        self.check_uncertainty(text)
+    }
+
+    /// `[uncertainty]`: every group's half-width in [0, 1); the span is the group's line.
+    fn check_uncertainty(&self, text: &str) -> Result<(), Problem> {
+        if let Some(u) = &self.uncertainty
+            && let Some((group, message)) = u.get_ref().problem()
+        {
+            let span = key_span_after(text, u.span().start, &group).unwrap_or(u.span());
+            return Err(problem(&format!("uncertainty.{group}"), span, message));
+        }
+        Ok(())
     }
 
     /// `[reference]` (loading its CSV, next to the scenario) and `[guidance]`.
@@ -235,6 +247,23 @@ pub(super) fn table_span(text: &str, name: &str) -> std::ops::Range<usize> {
         offset += line.len();
     }
     0..0
+}
+
+/// The first line at or after byte `from` of `text` that sets `key` (`key = …`).
+fn key_span_after(text: &str, from: usize, key: &str) -> Option<std::ops::Range<usize>> {
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim_start();
+        let sets = t
+            .strip_prefix(key)
+            .is_some_and(|r| r.trim_start().starts_with('='));
+        if offset + line.len() > from && sets {
+            let start = offset + (line.len() - t.len());
+            return Some(start..start + t.trim_end().len());
+        }
+        offset += line.len();
+    }
+    None
 }
 
 /// What is wrong with a bridge endpoint, if anything: it must be `tcp/HOST:PORT` or

@@ -4,3 +4,4 @@
 
 mod realtime_settings;
 mod scenario_files;
+mod uncertain_plants;
