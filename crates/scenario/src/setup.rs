@@ -82,6 +82,9 @@ pub struct RunConfig {
     /// those of the nominal model. Empty: the nominal plant flies.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub plant_overrides: BTreeMap<String, f64>,
+    /// The safety net (scenario `[safety]`, or `run --safety`; default none).
+    #[serde(default)]
+    pub safety: Option<crate::safety::SafetySettings>,
 }
 
 impl RunConfig {
@@ -112,6 +115,7 @@ impl RunConfig {
             servos: s.servo.clone(),
             sensors: s.sensor.clone(),
             plant_overrides: BTreeMap::new(),
+            safety: s.safety.as_ref().map(|x| x.get_ref().clone()),
         }
     }
 

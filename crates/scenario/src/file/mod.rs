@@ -6,6 +6,7 @@ pub use validate::endpoint_problem;
 
 use crate::controllers::NamedController;
 use crate::guidance::GuidanceSettings;
+use crate::safety::SafetySettings;
 use crate::schedule::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::trajectory::Reference;
 use atmosphere::AtmosphereSettings;
@@ -105,6 +106,10 @@ pub struct Scenario {
     /// only; every other verb flies the nominal model. Default: none beyond the model file's.
     #[serde(default)]
     pub uncertainty: Option<Spanned<crate::uncertainty::UncertaintySettings>>,
+    /// The safety net (`[safety]`: the envelope's limits, the warm fallback, the policy).
+    /// Absent: none.
+    #[serde(default)]
+    pub safety: Option<Spanned<SafetySettings>>,
 }
 
 fn default_realtime() -> Spanned<RealtimeSettings> {
