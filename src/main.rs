@@ -31,6 +31,8 @@ fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Replay(args) => cmd::replay::run(&args),
         Command::Swap(args) => cmd::swap::run(&args),
         Command::Compare(args) => cmd::compare::run(&args),
+        Command::Margins(args) => cmd::margins::run(&args),
+        Command::Robust(args) => cmd::robust::run(&args),
         Command::Bench(args) => cmd::bench::run(&args),
         Command::Clean => cmd::clean::run(),
         Command::Node(args) => cmd::node::run(&args),
@@ -66,6 +68,8 @@ fn exit_code(err: &anyhow::Error) -> ExitCode {
             || e.downcast_ref::<study::compare::CompareError>()
                 .is_some_and(study::compare::CompareError::is_user_error)
             || e.is::<study::compare::shard::ShardError>()
+            || e.downcast_ref::<robust::RobustError>()
+                .is_some_and(robust::RobustError::is_user_error)
     });
     ExitCode::from(if usage { EXIT_USAGE } else { 1 })
 }

@@ -61,15 +61,17 @@ Design mode (--design FILE): FILE is a JSON object describing one discrete desig
       "H": [[...], ...],                  y[k] = H x[k] (+ J u[k])         (p×n)
       "J": [[...]],                       optional plant feedthrough, p×m (default 0)
       "Ac": [[...]], "Bc": [[...]],       controller ξ[k+1] = Ac ξ + Bc y   (q×q, q×p)
-      "Cc": [[...]], "Dc": [[...]]        u[k] = Cc ξ + Dc y                (m×q, m×p)
-    }
+      "Cc": [[...]], "Dc": [[...]],       u[k] = Cc ξ + Dc y                (m×q, m×p)
+      "output_channels": [0, 1, 2]        optional: the plant outputs whose loops are analysed
+    }                                     (default: all; e.g. u, v, w of a state feedback)
 
 The controller is realized as above: u = K y closes the loop with no further sign (a state
 feedback u = −K x is given as Dc = −K with H = I). A static controller has q = 0: give "Ac" as
 [] (or omit Ac, Bc, Cc). It prints python-control's loop-at-a-time margins at every plant
 input and output (worst GM, wpc, PM, wgc, min|1 + L| over all ω, delay margin in s and
 samples, disk margin α, DGM, DPM and its frequency, skew 0; every crossover in the literals),
-and the simultaneous disk margins, as Rust literals
+and the simultaneous disk margins (at the outputs: of the `output_channels` loops, the other
+outputs' loops closed), as Rust literals
 (`const NAME_IN: &[Loop]`, ...) of the same form as the default mode, preceded by a readable
 table in comments. The closed loop must be stable (checked; the script stops otherwise).
 """
@@ -340,10 +342,10 @@ def disk(lsys, skew):
     return dict(skew=skew, dm=d[0], dgm_db=g[0], dpm_deg=p_[0], w=w)
 
 
-def loops(p, k, side, skew=0.0):
+def loops(p, k, side, skew=0.0, channels=None):
     n = p.ninputs if side == "in" else p.noutputs
     out = []
-    for j in range(n):
+    for j in (range(n) if channels is None else channels):
         lj = loop_at_a_time(p, k, side, j)
         interconnect_check(p, k, side, j, lj)
         r = classical(lj)
@@ -352,9 +354,21 @@ def loops(p, k, side, skew=0.0):
     return out
 
 
-def mimo_disk(p, k, side, skew=0.0):
-    lmimo = -(k * p) if side == "in" else -(p * k)
-    return disk(lmimo, skew)
+def mimo_disk(p, k, side, skew=0.0, channels=None):
+    """The simultaneous disk margin of the loops `channels` at `side` (default: all), the
+    side's other loops closed: with G = K·P (input) or P·K (output) and E the identity with the
+    entries of `channels` zeroed, L_J = −(feedback(G, E, sign=+1) restricted to J × J), so that
+    (I + L_J)⁻¹ is the J × J block of the side's sensitivity."""
+    n = p.ninputs if side == "in" else p.noutputs
+    g = k * p if side == "in" else p * k
+    if channels is None or list(channels) == list(range(n)):
+        return disk(-g, skew)
+    e = np.eye(n)
+    for j in channels:
+        e[j, j] = 0.0
+    t = ct.feedback(g, static(e, g.dt), sign=1)
+    t = ct.ss(t.A, t.B[:, channels], t.C[channels, :], t.D[np.ix_(channels, channels)], p.dt)
+    return disk(-t, skew)
 
 
 # --------------------------------------------------------------------------- cases
@@ -496,12 +510,14 @@ def design_mode(path, name):
         k = ct.ss(ac, np.array(d["Bc"], float), np.array(d["Cc"], float), dc, ts)
     require_stable(p, k)
     versions()
+    out_ch = d.get("output_channels")
     for side, label in (("in", "plant inputs"), ("out", "plant outputs")):
-        rs = loops(p, k, side)
+        chans = out_ch if side == "out" else None
+        rs = loops(p, k, side, channels=chans)
         print(f"// {name} loop-at-a-time margins at the {label} (skew 0):")
         print("//  loop        GM  wpc rad/s    PM deg  wgc rad/s  min|1+L|   delay s"
               "  delay smp     DM  DGM dB  DPM deg  wdm rad/s")
-        for j, r in enumerate(rs):
+        for j, r in zip(chans if chans is not None else range(len(rs)), rs):
             dk = r["disk"]
             print(f"//  {j:4d} {r['gm_worst']:9.4g} {r['wpc_worst']:10.4g} {r['pm_worst']:9.4g} "
                   f"{r['wgc_worst']:10.4g} {r['sm_hinf']:9.4g} {r['delay_s']:9.4g} "
@@ -512,7 +528,8 @@ def design_mode(path, name):
             print(f"    {loop_lit(r)},")
         print("];")
         if len(rs) > 1:
-            print(f"const {name}_{side.upper()}_MIMO: Disk = {disk_lit(mimo_disk(p, k, side))};")
+            mimo = mimo_disk(p, k, side, channels=chans)
+            print(f"const {name}_{side.upper()}_MIMO: Disk = {disk_lit(mimo)};")
 
 
 def main():

@@ -6,9 +6,11 @@ pub(crate) mod bridge;
 pub(crate) mod clean;
 pub(crate) mod compare;
 pub(crate) mod design;
+pub(crate) mod margins;
 pub(crate) mod model;
 pub(crate) mod node;
 pub(crate) mod replay;
+pub(crate) mod robust;
 pub(crate) mod run;
 pub(crate) mod swap;
 pub(crate) mod wire_layout;
@@ -45,6 +47,12 @@ pub(crate) enum Command {
     Swap(swap::SwapArgs),
     /// Fly every design on the paper's steps and helix over seeds and judge the paper's findings.
     Compare(compare::CompareArgs),
+    /// Every design's stability margins: classical, disk (loop-at-a-time and simultaneous),
+    /// delay; at the plant inputs and outputs u, v, w.
+    Margins(margins::MarginsArgs),
+    /// Fly every design on plants drawn from the model's uncertain parameters and judge
+    /// whether H∞ is the most robust.
+    Robust(robust::RobustArgs),
     /// Measure design times, the lockstep rate beside the in-process loop, real-time latency.
     Bench(bench::BenchArgs),
     /// Remove what dead runs left in iceoryx2 (through its API) and list it, and the runs alive.

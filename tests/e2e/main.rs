@@ -23,3 +23,4 @@ mod rig_safety;
 mod rig_scheduling;
 mod rig_swap;
 mod rig_weather;
+mod robust_cli;

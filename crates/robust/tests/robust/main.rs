@@ -1,0 +1,12 @@
+//! The robust crate's integration tests: the Latin hypercube, each design's margins against
+//! invariants (and frozen python-control references), stability by eigenvalues against an
+//! independent spectral radius and against flight, and shards merging into the unsharded run.
+//!
+//! One test binary for the whole directory: the crates it uses are linked once.
+
+mod common;
+mod design_margins;
+mod design_refs;
+mod sampling;
+mod shards;
+mod stability;
