@@ -193,3 +193,41 @@ fn h_leads(h: &JudgedRow, rows: &[&JudgedRow]) -> bool {
             && o.critical_scale <= h.critical_scale
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(design: Kind, fractions: [f64; 3], alpha: [f64; 2], scale: f64) -> JudgedRow {
+        JudgedRow {
+            design,
+            stable_fraction_at_levels: fractions.to_vec(),
+            input_alpha: alpha[0],
+            output_alpha: alpha[1],
+            critical_scale: scale,
+        }
+    }
+
+    #[test]
+    fn hinf_leading_every_test_agrees_and_one_loss_disagrees_naming_the_winner() {
+        let h = row(Kind::Hinf, [1.0, 0.9, 0.5], [0.7, 0.9], 2.0);
+        let h2 = row(Kind::H2, [1.0, 0.8, 0.4], [0.6, 0.7], 1.5);
+        assert_eq!(verdict(&[h.clone(), h2.clone()]).0, Verdict::Agree);
+        // LQI: a larger smallest α (0.8 > H∞'s 0.7), the rest no better.
+        let lqi = row(Kind::Lqi, [1.0, 0.9, 0.5], [1.1, 0.8], 2.0);
+        let (v, why) = verdict(&[lqi, h.clone(), h2.clone()]);
+        assert_eq!(v, Verdict::Disagree);
+        assert!(
+            why.contains("lqi has the larger simultaneous disk margin"),
+            "{why}"
+        );
+        assert!(why.contains("H∞ leads every test"), "{why}");
+        // H2 stable more often at one level: H∞ does not lead even without LQI.
+        let h2_better = row(Kind::H2, [1.0, 0.95, 0.4], [0.6, 0.7], 1.5);
+        let (v, why) = verdict(&[h, h2_better]);
+        assert_eq!(v, Verdict::Disagree);
+        assert!(why.contains("h2 stays stable more often"), "{why}");
+        assert!(!why.contains("leads every test"), "{why}");
+        assert_eq!(verdict(&[h2]).0, Verdict::NotJudged);
+    }
+}
