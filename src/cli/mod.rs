@@ -1,10 +1,11 @@
 //! What several verbs share on the command line: the scenario and its overrides
-//! ([`flight`]), the Rerun sink ([`sink`]), the real-time flags ([`scheduling`]), the design
-//! kinds, and the checks clap cannot do by itself. The verbs are in `cmd/`.
+//! ([`flight`]), the Rerun sink ([`sink`]), the real-time flags ([`scheduling`]), the bridge's
+//! TLS files ([`tls`]), the design kinds, and the checks clap cannot do by itself. The verbs are in `cmd/`.
 
 pub(crate) mod flight;
 pub(crate) mod scheduling;
 pub(crate) mod sink;
+pub(crate) mod tls;
 
 pub(crate) use flight::{FlightArgs, Overrides};
 

@@ -67,7 +67,7 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
         remote: args.remote,
     };
     if args.remote {
-        crate::cmd::bridge::check_remote(Some("tcp/127.0.0.1:7447"))?;
+        crate::cmd::bridge::check_remote(Some("tcp/127.0.0.1:7447"), None)?;
     }
     let report = bench::bench(&base, plan)?;
     if args.json {

@@ -10,9 +10,12 @@ pub(crate) struct BridgeArgs {
     /// This is the remote host: serve launch requests and run the nodes they ask for.
     #[arg(long, requires = "listen", conflicts_with = "connect")]
     remote: bool,
-    /// The Zenoh endpoint to listen on (with --remote), e.g. tcp/0.0.0.0:7447.
+    /// The Zenoh endpoint to listen on (with --remote), e.g. tls/0.0.0.0:7447 (with the
+    /// --tls-* files); plain tcp/… only on loopback.
     #[arg(long, value_name = "ENDPOINT")]
     listen: Option<String>,
+    #[command(flatten)]
+    tls: crate::cli::tls::TlsArgs,
     /// Internal (the supervisor's stand-in): the remote bridge's endpoint.
     #[arg(long, value_name = "ENDPOINT", requires_all = ["run", "name"])]
     connect: Option<String>,
@@ -49,13 +52,33 @@ pub(crate) struct BridgeArgs {
 #[error("the bridged node ended with exit code {0}")]
 pub(crate) struct ExitWith(pub(crate) i32);
 
-/// Refuses a remote controller this build cannot serve, or a malformed endpoint.
-pub(crate) fn check_remote(endpoint: Option<&str>) -> Result<()> {
+/// Refuses a remote controller this build cannot serve, a malformed endpoint, or TLS files
+/// that do not go with it or cannot serve; a plain endpoint off loopback earns one warning line.
+pub(crate) fn check_remote(
+    endpoint: Option<&str>,
+    tls: Option<&wire::remote::TlsFiles>,
+) -> Result<()> {
     let Some(endpoint) = endpoint else {
+        if tls.is_some() {
+            return Err(UsageError(
+                "--tls-ca/--tls-cert/--tls-key: given without a remote controller \
+                 (--remote-controller tls/HOST:PORT, or [controller] remote)"
+                    .into(),
+            )
+            .into());
+        }
         return Ok(());
     };
-    if let Some(m) = scenario::endpoint_problem(endpoint) {
-        return Err(UsageError(format!("--remote-controller: {m}")).into());
+    let parsed = wire::remote::LinkEndpoint::parse(endpoint)
+        .map_err(|e| UsageError(format!("--remote-controller: {e}")))?;
+    if let Some(m) = wire::remote::link::pairing_problem(&parsed, tls) {
+        return Err(UsageError(format!(
+            "--remote-controller: {m} (--tls-ca, --tls-cert, --tls-key)"
+        ))
+        .into());
+    }
+    if let Some((which, m)) = tls.and_then(wire::remote::TlsFiles::problem) {
+        return Err(UsageError(format!("{}: {m}", which.flag())).into());
     }
     if !cfg!(feature = "zenoh") {
         return Err(UsageError(
@@ -63,6 +86,9 @@ pub(crate) fn check_remote(endpoint: Option<&str>) -> Result<()> {
                 .into(),
         )
         .into());
+    }
+    if let Some(w) = parsed.plain_warning("--remote-controller") {
+        eprintln!("helirig: {w}");
     }
     Ok(())
 }
@@ -81,8 +107,19 @@ pub(crate) fn run(args: &BridgeArgs) -> Result<()> {
     use core::time::Duration;
     if args.remote {
         let endpoint = args.listen.as_deref().unwrap_or_default();
+        let tls = args.tls.files();
         if let Some(m) = scenario::endpoint_problem(endpoint) {
             return Err(UsageError(format!("--listen: {m}")).into());
+        }
+        let parsed = wire::remote::LinkEndpoint::parse(endpoint)
+            .map_err(|e| UsageError(format!("--listen: {e}")))?;
+        if let Some(m) = wire::remote::link::pairing_problem(&parsed, tls.as_ref()) {
+            return Err(
+                UsageError(format!("--listen: {m} (--tls-ca, --tls-cert, --tls-key)")).into(),
+            );
+        }
+        if let Some((which, m)) = tls.as_ref().and_then(wire::remote::TlsFiles::problem) {
+            return Err(UsageError(format!("{}: {m}", which.flag())).into());
         }
         let request = scheduling::Request {
             fifo_priority: (!args.no_rt).then_some(args.rt_priority),
@@ -91,7 +128,7 @@ pub(crate) fn run(args: &BridgeArgs) -> Result<()> {
             why_not: args.no_rt.then(|| "--no-rt".to_owned()),
         };
         announce(&scheduling::enter_inherited("bridge", &request));
-        bridge::server::serve(endpoint)?;
+        bridge::server::serve(endpoint, tls.as_ref())?;
         return Ok(());
     }
     let (Some(endpoint), Some(run), Some(name)) = (&args.connect, &args.run, &args.name) else {
@@ -113,6 +150,7 @@ pub(crate) fn run(args: &BridgeArgs) -> Result<()> {
     scheduling::enter_inherited("bridge", &request);
     let cfg = bridge::stand_in::StandIn {
         endpoint: endpoint.clone(),
+        tls: args.tls.files(),
         run: run.clone(),
         node: name.clone(),
         program: wire::remote::launch::Program::from_arg(program),

@@ -47,9 +47,14 @@ pub(crate) struct RunArgs {
     #[command(flatten)]
     realtime: crate::cli::scheduling::RealtimeArgs,
     /// Run every controller on another host, behind `helirig bridge --remote --listen
-    /// ENDPOINT` there (needs the `zenoh` feature), e.g. tcp/192.168.1.20:7447.
+    /// ENDPOINT` there (needs the `zenoh` feature), e.g. tls/192.168.1.20:7447 with the
+    /// --tls-* files (plain tcp/… only on loopback).
     #[arg(long, value_name = "ENDPOINT")]
     remote_controller: Option<String>,
+    /// The stand-ins' TLS files for a tls/ remote controller (they replace the scenario's
+    /// `[controller.tls]`).
+    #[command(flatten)]
+    tls: crate::cli::tls::TlsArgs,
     /// Internal (tests): use this run id instead of a generated one.
     #[arg(long, hide = true, value_name = "ID")]
     run_id: Option<String>,
@@ -138,10 +143,18 @@ fn request(args: &RunArgs) -> Result<RunRequest> {
         config.controller.bumpless = false;
     }
     args.realtime.apply(&mut config)?;
+    // --remote-controller names the link anew: its TLS files are the flags' (or none); the
+    // flags alone replace the scenario's files for the scenario's endpoint.
     if let Some(endpoint) = &args.remote_controller {
         config.controller.remote = Some(endpoint.clone());
+        config.controller.tls = args.tls.files();
+    } else if let Some(files) = args.tls.files() {
+        config.controller.tls = Some(files);
     }
-    crate::cmd::bridge::check_remote(config.controller.remote.as_deref())?;
+    crate::cmd::bridge::check_remote(
+        config.controller.remote.as_deref(),
+        config.controller.tls.as_ref(),
+    )?;
     Ok(RunRequest {
         config,
         lockstep: args.lockstep,

@@ -33,7 +33,7 @@ fn a_remote_controller_needs_the_feature_and_a_well_formed_endpoint() {
 }
 
 #[cfg(feature = "zenoh")]
-mod linked {
+pub(crate) mod linked {
     #![allow(clippy::panic)] // a test fails by panicking
     use super::*;
     use crate::common::procfs::{children_of, cmdline_of, sched_of};
@@ -42,20 +42,26 @@ mod linked {
     use std::time::{Duration, Instant};
 
     /// A port of this test process's own (two test runs on one machine never share one).
-    fn port(offset: u32) -> u32 {
+    pub(crate) fn port(offset: u32) -> u32 {
         20_000 + (std::process::id() % 10_000) * 2 + offset
     }
 
     /// `helirig bridge --remote --listen ENDPOINT` as a child of the test; stopped (SIGTERM:
     /// it stops its nodes and closes their domains) when dropped, a failing test included.
-    struct RemoteBridge(Child);
+    pub(crate) struct RemoteBridge(Child);
 
     impl RemoteBridge {
         /// Starts it with its stderr in `log`; returns once it listens. Its nodes get its
         /// environment (the Python package's path among it).
         fn start(endpoint: &str, log: &std::path::Path) -> Self {
+            Self::start_with(endpoint, &[], log)
+        }
+
+        /// [`RemoteBridge::start`] with `extra` flags (`--tls-ca …`).
+        pub(crate) fn start_with(endpoint: &str, extra: &[&str], log: &std::path::Path) -> Self {
             let file = std::fs::File::create(log).expect("log file");
             let child = helirig_command(&["bridge", "--remote", "--listen", endpoint])
+                .args(extra)
                 .env("PYTHONPATH", crate::common::python::repo("python"))
                 .stderr(Stdio::from(file))
                 .spawn()
@@ -88,7 +94,7 @@ mod linked {
     }
 
     /// The domains the remote bridge started nodes in, from its log.
-    fn remote_domains(log: &std::path::Path) -> Vec<String> {
+    pub(crate) fn remote_domains(log: &std::path::Path) -> Vec<String> {
         std::fs::read_to_string(log)
             .unwrap_or_default()
             .lines()
@@ -97,7 +103,7 @@ mod linked {
     }
 
     /// Asserts `a` equals `b` record for record, naming the first tick that differs.
-    fn assert_same_records(a: &[TickRecord], b: &[TickRecord], what: &str) {
+    pub(crate) fn assert_same_records(a: &[TickRecord], b: &[TickRecord], what: &str) {
         assert_eq!(a.len(), b.len(), "{what}: record counts");
         let (a, b) = (without_timing(a), without_timing(b));
         if let Some((x, y)) = a.iter().zip(&b).find(|(x, y)| x != y) {
@@ -106,7 +112,7 @@ mod linked {
     }
 
     /// The summary's entry of the first node whose `field` is `value`.
-    fn node_entry<'a>(
+    pub(crate) fn node_entry<'a>(
         summary: &'a serde_json::Value,
         field: &str,
         value: &str,
@@ -125,7 +131,7 @@ mod linked {
         scen.to_str().expect("utf-8").to_owned()
     }
 
-    fn fly(
+    pub(crate) fn fly(
         dir: &std::path::Path,
         name: &str,
         extra: &[&str],

@@ -80,7 +80,7 @@ fn no_child_carries_the_run_token_on_its_command_line() {
 /// have passed, and returns the last output. A file no registry entry accounts for any more (a
 /// node directory whose creator was killed after the run's entry went) is only removed once it
 /// is older than the sweep's 10 s, hence the budget.
-fn clean_until_settled(registry: &Path, run_ids: &[&str]) -> String {
+pub(crate) fn clean_until_settled(registry: &Path, run_ids: &[&str]) -> String {
     let started = Instant::now();
     loop {
         let out = helirig_command(&["clean"])
@@ -99,7 +99,7 @@ fn clean_until_settled(registry: &Path, run_ids: &[&str]) -> String {
 }
 
 /// Every file of iceoryx2's that names `run_id`: segments in /dev/shm, service and node files.
-fn iceoryx2_files_of(run_id: &str) -> Vec<PathBuf> {
+pub(crate) fn iceoryx2_files_of(run_id: &str) -> Vec<PathBuf> {
     let prefix = wire::RunDomain::new(wire::RunId::new(run_id).expect("id")).prefix();
     let mut found: Vec<PathBuf> = shared_memory_of(run_id)
         .into_iter()

@@ -20,6 +20,9 @@ pub enum BridgeError {
     /// A launch request or reply could not be read.
     #[error("bridge launch message: {0}")]
     Launch(#[from] serde_json::Error),
+    /// A launch request that cannot be acted on (the remote bridge's refusal, naming the field).
+    #[error(transparent)]
+    Request(#[from] wire::remote::launch::LaunchRequestError),
     /// The remote bridge refused or could not start the node.
     #[error("the remote bridge did not start {node}: {reason}")]
     Refused {
@@ -30,13 +33,39 @@ pub enum BridgeError {
     },
     /// No remote bridge answered on the link.
     #[error(
-        "no remote bridge answered on {endpoint} within {waited_s} s (is `helirig bridge --remote --listen {endpoint}` running there?)"
+        "no remote bridge answered on {endpoint} within {waited_s} s (is `helirig bridge --remote --listen {endpoint}` running there? One listening on tls/ refuses plain peers)"
     )]
     Unreachable {
         /// The Zenoh endpoint.
         endpoint: String,
         /// How long this side waited.
         waited_s: f64,
+    },
+    /// The endpoint is malformed, or does not go with the TLS files given (a `tls/` endpoint
+    /// without them, a plain one with them).
+    #[error("bridge endpoint: {reason}")]
+    Endpoint {
+        /// What is wrong.
+        reason: String,
+    },
+    /// A TLS file cannot serve (missing, of the wrong kind, unreadable, a key open to others).
+    #[error("{flag}: {reason}")]
+    TlsFile {
+        /// The flag that names the file (`--tls-ca`, `--tls-cert`, `--tls-key`).
+        flag: &'static str,
+        /// What is wrong, the path included.
+        reason: String,
+    },
+    /// The TLS handshake with the remote bridge failed: it refused this end's certificate, or
+    /// this end refused the remote bridge's. Nothing was launched.
+    #[error("{node}: {endpoint}: {reason}; nothing was launched there")]
+    TlsRefused {
+        /// The node the stand-in serves.
+        node: String,
+        /// The remote bridge's endpoint.
+        endpoint: String,
+        /// Who refused whom, and the TLS library's reason.
+        reason: String,
     },
     /// Zenoh failed (opening the session, declaring, sending).
     #[error("zenoh: {what}: {source}")]

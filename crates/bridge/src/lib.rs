@@ -7,7 +7,9 @@
 //! publishes Command, prints the node's report), and it relays the node's inputs to the link
 //! and the node's frames back. On the remote host `helirig bridge --remote` (`server`) starts
 //! the node itself, unchanged, in an iceoryx2 domain of that host, and relays the other way.
-//! The link's loss ends the stand-in, which the supervisor sees as the node's death.
+//! The link's loss ends the stand-in, which the supervisor sees as the node's death. On a
+//! `tls/` endpoint the link is TLS 1.3 and each end must present a certificate of the CA the
+//! other trusts (`link`, `tls`).
 //!
 //! Without the `zenoh` feature only the parts that need no network are built: the frames
 //! ([`frame`]) and the key names ([`keys`]). The launch messages and the stand-in's report,
@@ -19,10 +21,14 @@ pub mod keys;
 #[cfg(feature = "zenoh")]
 pub mod link;
 #[cfg(feature = "zenoh")]
+mod refusals;
+#[cfg(feature = "zenoh")]
 pub mod server;
 #[cfg(feature = "zenoh")]
 mod session;
 #[cfg(feature = "zenoh")]
 pub mod stand_in;
+#[cfg(feature = "zenoh")]
+pub mod tls;
 
 pub use error::BridgeError;

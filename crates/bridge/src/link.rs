@@ -2,8 +2,22 @@
 //! discovery, so two rigs on one network never meet by accident), a 1 s link lease (a silent
 //! peer is dropped within a second, i.e. within 100 ticks at 100 Hz), and publishers that send
 //! at once (`express`: no batching) at real-time priority, blocking rather than dropping.
+//!
+//! On a `tls/` endpoint the link is TLS 1.3 with mutual authentication: Zenoh's keys
+//! `transport/link/tls/root_ca_certificate` (the CA), `enable_mtls = true`, and this end's
+//! `listen_certificate` / `listen_private_key` (the remote bridge) or `connect_certificate` /
+//! `connect_private_key` (the stand-in); `verify_name_on_connect = true` (the remote bridge's
+//! certificate must name the endpoint's host). `close_link_on_expiration` stays `false`:
+//! certificates are checked, expiry included, at every handshake (each stand-in's, each
+//! reconnection), but Zenoh 1.10.2's watch of an open link's expiry slowed the lockstep loop
+//! fourfold (61 against 242 ticks/s on loopback) and dropped the link within about a second,
+//! its 1 s lease running out.
 
 use core::time::Duration;
+use std::path::Path;
+
+use wire::remote::link::pairing_problem;
+use wire::remote::{LinkEndpoint, TlsFiles};
 
 use zenoh::pubsub::Subscriber;
 use zenoh::qos::{CongestionControl, Priority};
@@ -38,12 +52,61 @@ fn set(config: &mut zenoh::Config, key: &str, value: &str) -> Result<(), BridgeE
         .map_err(zenoh_err(&format!("config {key} = {value}")))
 }
 
-/// Opens the session of `role` on `endpoint` (`tcp/HOST:PORT`, `udp/HOST:PORT`).
+/// The Zenoh path of a file (a JSON string).
+fn path_json(path: &Path) -> Result<String, BridgeError> {
+    serde_json::to_string(&path.to_string_lossy()).map_err(BridgeError::Launch)
+}
+
+/// Sets the TLS keys of `role` (see the module doc) for `files`, checked first.
+fn set_tls(config: &mut zenoh::Config, role: Role, files: &TlsFiles) -> Result<(), BridgeError> {
+    crate::tls::check_files(files)?;
+    let (cert_key, key_key) = match role {
+        Role::Listen => ("listen_certificate", "listen_private_key"),
+        Role::Connect(_) => ("connect_certificate", "connect_private_key"),
+    };
+    let tls = "transport/link/tls";
+    set(
+        config,
+        &format!("{tls}/root_ca_certificate"),
+        &path_json(&files.ca)?,
+    )?;
+    set(
+        config,
+        &format!("{tls}/{cert_key}"),
+        &path_json(&files.cert)?,
+    )?;
+    set(config, &format!("{tls}/{key_key}"), &path_json(&files.key)?)?;
+    set(config, &format!("{tls}/enable_mtls"), "true")?;
+    set(config, &format!("{tls}/verify_name_on_connect"), "true")?;
+    set(config, &format!("{tls}/close_link_on_expiration"), "false")
+}
+
+/// The endpoint parsed, with the TLS files it needs (or refuses).
 ///
 /// # Errors
-/// [`BridgeError::Zenoh`] for a malformed endpoint or one that cannot be listened on.
-pub fn open(role: Role, endpoint: &str) -> Result<Session, BridgeError> {
+/// [`BridgeError::Endpoint`].
+pub fn endpoint(text: &str, tls: Option<&TlsFiles>) -> Result<LinkEndpoint, BridgeError> {
+    let e = LinkEndpoint::parse(text).map_err(|e| BridgeError::Endpoint {
+        reason: e.to_string(),
+    })?;
+    match pairing_problem(&e, tls) {
+        Some(reason) => Err(BridgeError::Endpoint { reason }),
+        None => Ok(e),
+    }
+}
+
+/// Opens the session of `role` on `endpoint` (`tls/HOST:PORT` with `tls`, or the plain
+/// `tcp/HOST:PORT`, `udp/HOST:PORT` without).
+///
+/// # Errors
+/// [`BridgeError::Endpoint`] for a malformed endpoint or one that does not go with `tls`,
+/// [`BridgeError::TlsFile`], [`BridgeError::Zenoh`] for one that cannot be listened on.
+pub fn open(role: Role, endpoint: &str, tls: Option<&TlsFiles>) -> Result<Session, BridgeError> {
+    self::endpoint(endpoint, tls)?;
     let mut config = zenoh::Config::default();
+    if let Some(files) = tls {
+        set_tls(&mut config, role, files)?;
+    }
     set(&mut config, "mode", "\"peer\"")?;
     set(&mut config, "scouting/multicast/enabled", "false")?;
     set(&mut config, "scouting/gossip/enabled", "false")?;

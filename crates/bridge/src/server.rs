@@ -6,7 +6,7 @@
 use core::time::Duration;
 
 use iceoryx2_bb_posix::signal::SignalHandler;
-use wire::{RunDomain, RunId, WIRE_VERSION};
+use wire::{RunDomain, RunId};
 use zenoh::query::Query;
 use zenoh::{Session, Wait};
 
@@ -14,17 +14,27 @@ use crate::error::BridgeError;
 use crate::keys;
 use crate::link::{self, zenoh_err};
 use crate::session::NodeSession;
+use wire::remote::TlsFiles;
 use wire::remote::launch::{LaunchReply, LaunchRequest};
 
 /// How often the bridge looks at its signals and its sessions while no request comes.
 const POLL: Duration = Duration::from_millis(100);
 
-/// Serves launch requests on `endpoint` until SIGINT or SIGTERM; then stops its nodes.
+/// Serves launch requests on `endpoint` until SIGINT or SIGTERM; then stops its nodes. On a
+/// `tls/` endpoint only peers presenting a certificate signed by `tls`'s CA get through, and
+/// each refused one is a line on stderr; a plain endpoint off loopback earns one warning line.
 ///
 /// # Errors
 /// [`BridgeError`] if the endpoint cannot be listened on or a declaration fails.
-pub fn serve(endpoint: &str) -> Result<(), BridgeError> {
-    let session = link::open(link::Role::Listen, endpoint)?;
+pub fn serve(endpoint: &str, tls: Option<&TlsFiles>) -> Result<(), BridgeError> {
+    let parsed = link::endpoint(endpoint, tls)?;
+    if let Some(w) = parsed.plain_warning("--listen") {
+        eprintln!("helirig bridge: {w}");
+    }
+    if tls.is_some() {
+        crate::refusals::install(endpoint);
+    }
+    let session = link::open(link::Role::Listen, endpoint, tls)?;
     let id = RunId::generate();
     let _alive = session
         .liveliness()
@@ -35,7 +45,14 @@ pub fn serve(endpoint: &str) -> Result<(), BridgeError> {
         .declare_queryable(keys::LAUNCH)
         .wait()
         .map_err(zenoh_err("declare the launch queryable"))?;
-    eprintln!("helirig bridge: remote bridge {id} listening on {endpoint}");
+    let admits = match tls {
+        Some(files) => format!(
+            "TLS: peers need a certificate signed by {}",
+            files.ca.display()
+        ),
+        None => "plain: every peer that reaches it is served".to_owned(),
+    };
+    eprintln!("helirig bridge: remote bridge {id} listening on {endpoint} ({admits})");
     let mut sessions: Vec<NodeSession> = Vec::new();
     let mut launched = 0u64;
     while !SignalHandler::termination_requested() {
@@ -96,13 +113,7 @@ fn end_finished(sessions: &mut Vec<NodeSession>) {
 
 fn start(session: &Session, query: &Query, domain: &str) -> Result<NodeSession, BridgeError> {
     let bytes = query.payload().map(|p| p.to_bytes()).unwrap_or_default();
-    let request: LaunchRequest = serde_json::from_slice(&bytes)?;
-    if request.wire_version != WIRE_VERSION {
-        return Err(BridgeError::WireVersion {
-            found: request.wire_version,
-            expected: WIRE_VERSION,
-        });
-    }
+    let request = LaunchRequest::decode(&bytes)?;
     let domain = RunDomain::new(RunId::new(domain)?);
     NodeSession::start(session, request, domain)
 }

@@ -30,6 +30,51 @@ pub struct DesignWeights {
     pub mixed: MixedWeights,
 }
 
+/// A named group of weights: `table.field` and its values.
+type Named<'a> = (&'static str, &'a [f64]);
+
+impl DesignWeights {
+    /// The first weight that is not a finite number, as `table.field` (`lqi.qy`) with a
+    /// message: a NaN reached the nodes' configuration as JSON `null`, which they cannot read
+    /// (found by fuzzing the scenario file).
+    pub fn problem(&self) -> Option<(String, String)> {
+        let (l, h, x, m) = (&self.lqi, &self.h2, &self.hinf, &self.mixed);
+        let one = core::slice::from_ref;
+        let named: [Named<'_>; 21] = [
+            ("lqi.qy", &l.qy),
+            ("lqi.qz", &l.qz),
+            ("lqi.r", &l.r),
+            ("h2.qy", &h.qy),
+            ("h2.qz", &h.qz),
+            ("h2.r", &h.r),
+            ("h2.z_noise_ft", one(&h.z_noise_ft)),
+            ("hinf.qy", &x.qy),
+            ("hinf.qz", &x.qz),
+            ("hinf.r", &x.r),
+            ("hinf.z_noise_ft", one(&x.z_noise_ft)),
+            ("hinf.gamma_margin", one(&x.gamma_margin)),
+            ("hinf.gamma_rel_tol", one(&x.gamma_rel_tol)),
+            ("mixed.qy", &m.qy),
+            ("mixed.qz", &m.qz),
+            ("mixed.r", &m.r),
+            ("mixed.z_noise_ft", one(&m.z_noise_ft)),
+            ("mixed.alpha", one(&m.alpha)),
+            ("mixed.beta", one(&m.beta)),
+            ("mixed.gamma_margin", one(&m.gamma_margin)),
+            ("mixed.gamma_rel_tol", one(&m.gamma_rel_tol)),
+        ];
+        named
+            .iter()
+            .find(|(_, values)| !values.iter().all(|v| v.is_finite()))
+            .map(|(field, _)| {
+                (
+                    (*field).to_owned(),
+                    "must be finite numbers (no nan or inf)".to_owned(),
+                )
+            })
+    }
+}
+
 /// Designs `kind`. LQI / LQGI use the discrete plant; H2, H∞ and mixed are designed in
 /// continuous time on the tracking generalized plant ([`crate::robust`]) and discretized by
 /// Tustin at the loop's Ts. LQGI's closed-loop eigenvalues here are those of the LQI part; the

@@ -82,17 +82,26 @@ impl ConfigFileError {
     }
 }
 
-/// Where a TOML error points: 1-based line and column, and the key written on that line (so a
-/// type error names its field even where the parser's message does not).
+/// Where a TOML error points: 1-based line and column, and the key written on that line, or the
+/// table whose `[header]` it is (so a type error names its field, or at least its table, even
+/// where the parser's message does not: a bad value inside an internally tagged table such as
+/// `[reference]` is reported at the table's header, found by fuzzing).
 pub fn toml_error_location(text: &str, err: &toml::de::Error) -> (usize, usize, Option<String>) {
     let (line, column) = err.span().map_or((1, 1), |s| line_column(text, s.start));
-    let key = text
-        .lines()
-        .nth(line - 1)
-        .and_then(|l| l.split_once('='))
+    let written = text.lines().nth(line - 1).unwrap_or_default().trim();
+    let header = written
+        .strip_prefix('[')
+        .map(|h| h.trim_start_matches('['))
+        .and_then(|h| h.split(']').next())
+        .map(|h| h.trim().to_owned());
+    let key = written
+        .split_once('=')
         .map(|(k, _)| k.trim().to_owned())
-        .filter(|k| !k.is_empty() && !k.starts_with('#') && !k.starts_with('['));
-    (line, column, key)
+        .filter(|k| {
+            let bare = |c: char| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '"');
+            !k.is_empty() && k.chars().all(bare)
+        });
+    (line, column, key.or(header.filter(|h| !h.is_empty())))
 }
 
 /// The parser's message, with the field named when the message does not name it.

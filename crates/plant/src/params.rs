@@ -182,12 +182,36 @@ pub struct ModelParams {
     pub hover_coupling: Option<HoverCoupling>,
 }
 
+/// The largest magnitude a parameter may have. The R-50's largest is 166 (Lb, 1/s²); the bound
+/// keeps every entry of A and B (a parameter divided by a time constant, at most) finite: a
+/// value of 1e308 passed the finiteness check and gave an infinite A (found by fuzzing,
+/// `crates/plant/tests/plant/model_fuzz.rs`).
+pub const MAX_PARAMETER_MAGNITUDE: f64 = 1e6;
+
+/// The shortest time constant, s (the R-50's are 0.046 and 0.34 s).
+pub const MIN_TIME_CONSTANT_S: f64 = 1e-6;
+
+/// Why value `v` of parameter `name` is out of [`MAX_PARAMETER_MAGNITUDE`] or
+/// [`MIN_TIME_CONSTANT_S`], if it is.
+fn out_of_bounds(name: &str, v: f64) -> Option<String> {
+    if v.abs() > MAX_PARAMETER_MAGNITUDE {
+        return Some(format!(
+            "{v} is beyond ±{MAX_PARAMETER_MAGNITUDE:e} (the model's matrices would overflow)"
+        ));
+    }
+    let time_constant = matches!(name, "tau_f_s" | "tau_s_s");
+    (time_constant && v < MIN_TIME_CONSTANT_S).then(|| {
+        format!("{v} s is shorter than {MIN_TIME_CONSTANT_S:e} s (its inverse would overflow)")
+    })
+}
+
 impl ModelParams {
     /// Parses and validates a model file; `path` is only used in error messages.
     ///
     /// # Errors
     /// [`ModelFileError::Parse`] for TOML, unknown, missing or mistyped fields;
     /// [`ModelFileError::Invalid`] for non-finite values, non-positive time constants or gravity,
+    /// values beyond [`MAX_PARAMETER_MAGNITUDE`] or time constants below [`MIN_TIME_CONSTANT_S`],
     /// and a `[hover_coupling]` table that does not match `structure`.
     pub fn parse(text: &str, path: &str) -> Result<Self, ModelFileError> {
         let params: Self =
@@ -234,6 +258,9 @@ impl ModelParams {
                         value.span(),
                         format!("{v} must be positive"),
                     ));
+                }
+                if let Some(message) = out_of_bounds(name, v) {
+                    return Err(invalid(dotted, value.span(), message));
                 }
             }
         }

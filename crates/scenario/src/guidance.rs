@@ -78,6 +78,12 @@ impl GuidanceSettings {
                 "gains must be finite and non-negative (1/s)".to_owned(),
             ));
         }
+        if !(self.acceleration_lead_s.is_finite() && self.acceleration_lead_s >= 0.0) {
+            return Some((
+                "acceleration_lead_s",
+                "must be a finite, non-negative time (s)".to_owned(),
+            ));
+        }
         if !(self.max_correction_ftps.is_finite() && self.max_correction_ftps >= 0.0) {
             return Some((
                 "max_correction_ftps",

@@ -172,6 +172,7 @@ impl Launch {
             realtime: req.config.realtime.clone(),
             inherited_cpus: scheduling::current_cpus(),
             remote_controller: req.config.controller.remote.clone(),
+            remote_tls: req.config.controller.tls.clone(),
         };
         let mut writer = match &req.record {
             Some(p) => Some(BackgroundWriter::create(

@@ -176,8 +176,8 @@ impl RunDomain {
         let services_removed = orphans::remove_unfinished_services(&config)?;
         // SAFETY: iceoryx2 requires that no process uses this domain. The domain is this run's
         // own prefix; this is called by its supervisor after reaping every node process it
-        // started, or by a later helirig process after that supervisor is gone (its registry
-        // entry's pid is dead, and its children exit when they see their parent gone); and the
+        // started, or by a later helirig process after that supervisor is gone (nobody holds
+        // its registry entry's lock, and its children exit when they see their parent gone); and the
         // census just above found no node (alive, dead or in creation) left in it.
         #[allow(unsafe_code)]
         let removed =

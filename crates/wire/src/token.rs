@@ -34,3 +34,6 @@ pub fn generate() -> Result<u64, WireError> {
     })?;
     Ok(u64::from_le_bytes(bytes))
 }
+
+#[cfg(test)]
+mod tests;

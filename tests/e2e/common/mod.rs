@@ -1,6 +1,8 @@
 //! Helpers shared by the end-to-end tests: run the real binary in a scratch directory.
 #![allow(dead_code)]
 
+#[cfg(feature = "zenoh")]
+pub mod pki;
 pub mod procfs;
 pub mod python;
 

@@ -41,8 +41,11 @@ const POLL: Duration = Duration::from_millis(20);
 /// What the stand-in is to serve.
 #[derive(Debug, Clone)]
 pub struct StandIn {
-    /// The remote bridge's Zenoh endpoint (`tcp/HOST:PORT`).
+    /// The remote bridge's Zenoh endpoint (`tls/HOST:PORT`; `tcp/HOST:PORT` on loopback).
     pub endpoint: String,
+    /// The TLS files of a `tls/` endpoint (this end's certificate, and the CA the remote
+    /// bridge's must be signed by).
+    pub tls: Option<wire::remote::TlsFiles>,
     /// The run on this host.
     pub run: RunDomain,
     /// The node's name in the run (`controller-2`).
@@ -121,7 +124,17 @@ impl Link {
     fn connect(cfg: &StandIn, token: u64) -> Result<Self, BridgeError> {
         let run_id = cfg.run.run_id.as_str().to_owned();
         let link_name = wire::remote::launch::link_name(&cfg.node, std::process::id());
-        let session = link::open(link::Role::Connect(cfg.wait), &cfg.endpoint)?;
+        let endpoint = link::endpoint(&cfg.endpoint, cfg.tls.as_ref())?;
+        if let Some(files) = &cfg.tls {
+            // A refused certificate, either way round, is said here in one line; Zenoh's own
+            // session would retry in silence.
+            crate::tls::probe(&endpoint, files, &cfg.node, cfg.wait)?;
+        }
+        let session = link::open(
+            link::Role::Connect(cfg.wait),
+            &cfg.endpoint,
+            cfg.tls.as_ref(),
+        )?;
         let alive = session
             .liveliness()
             .declare_token(keys::alive(&run_id, &link_name, Side::Local))

@@ -4,5 +4,6 @@
 
 mod c2d_scipy_refs;
 mod model_check_values;
+mod model_fuzz;
 mod plant_node;
 mod servo_sensor;

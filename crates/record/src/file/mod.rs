@@ -121,6 +121,19 @@ pub enum RecordFileError {
 
 const CONFIG: bincode::config::Configuration = bincode::config::standard();
 
+/// The most bytes one header or record may claim when read. A length read from a damaged file
+/// can claim up to 2^64 bytes, which bincode without a limit allocates at once: a capacity
+/// overflow panic or an aborted process instead of an error (found by fuzzing the reader,
+/// `crates/record/tests/record/file_fuzz.rs`). A header is a few kB, a record 1 kB.
+pub const MAX_DECODE_BYTES: usize = 64 << 20;
+
+/// [`CONFIG`] with [`MAX_DECODE_BYTES`]: the same encoding, read within the limit.
+const READ_CONFIG: bincode::config::Configuration<
+    bincode::config::LittleEndian,
+    bincode::config::Varint,
+    bincode::config::Limit<MAX_DECODE_BYTES>,
+> = CONFIG.with_limit::<MAX_DECODE_BYTES>();
+
 /// Writes a recording as the run goes.
 #[derive(Debug)]
 pub struct Writer {
@@ -179,7 +192,8 @@ impl Writer {
 /// A recording opened for reading, one record at a time (constant memory for any length).
 ///
 /// As an [`Iterator`] it yields each [`TickRecord`] in tick order, then stops; a file cut
-/// short yields one [`RecordFileError::Cut`] after its last whole record. The example is in
+/// short yields one [`RecordFileError::Cut`] after its last whole record (a cut that falls
+/// between two records leaves a file nothing tells from a complete one: it just ends). The example is in
 /// the [module documentation](self).
 #[derive(Debug)]
 pub struct Reader {
@@ -230,8 +244,8 @@ impl Reader {
             reason,
         };
         let mut input = BufReader::new(File::open(path).map_err(io)?);
-        let header: Header =
-            bincode::serde::decode_from_std_read(&mut input, CONFIG).map_err(|e| {
+        let header: Header = bincode::serde::decode_from_std_read(&mut input, READ_CONFIG)
+            .map_err(|e| {
                 decode(format!(
                     "its header: {}",
                     cut_reason(&e).replace("next record", "header")
@@ -273,7 +287,8 @@ impl Reader {
         if at_end {
             return Ok(Ok(None));
         }
-        match bincode::serde::decode_from_std_read::<TickRecord, _, _>(&mut self.input, CONFIG) {
+        match bincode::serde::decode_from_std_read::<TickRecord, _, _>(&mut self.input, READ_CONFIG)
+        {
             Ok(r) => {
                 self.read += 1;
                 self.last_tick = Some(r.tick);

@@ -1,7 +1,9 @@
 //! Scenario files: what to fly, with which controller, noise, swaps and faults. TOML read with
 //! serde (`deny_unknown_fields`); every error names the file, line and field.
 
+mod remote;
 mod validate;
+mod weights;
 pub use validate::endpoint_problem;
 
 use crate::controllers::NamedController;
@@ -116,9 +118,14 @@ pub struct ControllerSettings {
     #[serde(default)]
     pub named: Option<String>,
     /// Run the controller on another host, behind `helirig bridge --remote --listen ENDPOINT`
-    /// there: its Zenoh endpoint, `tcp/HOST:PORT` or `udp/HOST:PORT` (`run --remote-controller`).
+    /// there: its Zenoh endpoint, `tls/HOST:PORT` (or plain `tcp/…`, `udp/…` for loopback
+    /// tests) (`run --remote-controller`).
     #[serde(default)]
     pub remote: Option<String>,
+    /// The TLS files of a `tls/` remote (`[controller.tls] ca`, `cert`, `key`: paths relative
+    /// to the scenario file; `run --tls-ca/--tls-cert/--tls-key`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tls: Option<wire::remote::TlsFiles>,
 }
 
 fn default_kind() -> Kind {
@@ -137,6 +144,7 @@ impl Default for ControllerSettings {
             command: None,
             named: None,
             remote: None,
+            tls: None,
         }
     }
 }

@@ -10,6 +10,8 @@ impl Scenario {
         self.check_timing()?;
         self.check_noise_and_faults(text)?;
         self.check_controllers(text)?;
+        self.check_remote(text, base_dir)?;
+        self.check_weights(text)?;
         self.check_realtime()
     }
 
@@ -72,6 +74,9 @@ impl Scenario {
             .measurement_sigma_ftps
             .iter()
             .chain(std::iter::once(&n.process_sigma))
+            // The design's own sigmas too (a NaN there reached the nodes as JSON null).
+            .chain(n.design_measurement_sigma_ftps.iter().flatten())
+            .chain(n.design_process_sigma.iter())
             .all(|v| v.is_finite() && *v >= 0.0);
         if !sigmas_ok {
             return Err(problem(
@@ -189,14 +194,10 @@ pub(super) fn table_span(text: &str, name: &str) -> std::ops::Range<usize> {
     0..0
 }
 
-/// What is wrong with a bridge endpoint, if anything: it must be `tcp/HOST:PORT` or
-/// `udp/HOST:PORT` (the transports the bridge is built with).
+/// What is wrong with a bridge endpoint, if anything: it must be `tls/HOST:PORT`, or the plain
+/// `tcp/HOST:PORT` or `udp/HOST:PORT` (see `wire::remote::link`).
 pub fn endpoint_problem(endpoint: &str) -> Option<String> {
-    let rest = endpoint
-        .strip_prefix("tcp/")
-        .or_else(|| endpoint.strip_prefix("udp/"));
-    let ok = rest
-        .and_then(|r| r.rsplit_once(':'))
-        .is_some_and(|(host, port)| !host.is_empty() && port.parse::<u16>().is_ok_and(|p| p > 0));
-    (!ok).then(|| format!("{endpoint:?} is not a Zenoh endpoint tcp/HOST:PORT or udp/HOST:PORT"))
+    wire::remote::LinkEndpoint::parse(endpoint)
+        .err()
+        .map(|e| e.to_string())
 }

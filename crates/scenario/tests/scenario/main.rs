@@ -3,4 +3,6 @@
 //! One test binary for the whole directory: the crates it uses are linked once.
 
 mod realtime_settings;
+mod remote_tls;
 mod scenario_files;
+mod scenario_fuzz;

@@ -1,11 +1,17 @@
 //! The run registry: how `helirig swap` finds a running rig without `--run`, and how whatever a
-//! dead supervisor left is found. Each supervisor writes `<registry>/<run_id>` (its pid) before
-//! it creates any iceoryx2 resource and removes it only after the run's domain is closed. An
-//! entry whose pid is gone belongs to a supervisor that died without cleaning up (SIGKILL,
-//! SIGABRT, a panic that aborts, the OOM killer): the next lookup — every `helirig run`,
-//! `helirig swap` and `helirig clean` does one — closes that run's iceoryx2 domain through
-//! iceoryx2 (its dead nodes, then the domain segment) and removes the entry once nothing of the
-//! run is left.
+//! dead supervisor left is found. Each supervisor writes `<registry>/<run_id>` (its pid, for
+//! people) before it creates any iceoryx2 resource, holds an exclusive `flock` on it for as long
+//! as the run lives, and removes it only after the run's domain is closed. The lock is what
+//! says the supervisor lives: the kernel drops it when the process ends, however it ends
+//! (SIGKILL, SIGABRT, a panic that aborts, the OOM killer), and no other process can hold it
+//! for the dead one, whereas a pid may be reused by anything (an entry holding `1` named a
+//! process that never dies). An entry nobody holds belongs to a supervisor that died without
+//! cleaning up: the next lookup — every `helirig run`, `helirig swap` and `helirig clean` does
+//! one — closes that run's iceoryx2 domain through iceoryx2 (its dead nodes, then the domain
+//! segment) and removes the entry once nothing of the run is left.
+//!
+//! An entry is written under a staging name (`.new-<run_id>`), locked, and only then renamed
+//! into place, so a lookup never sees a run's entry before its lock is held.
 //!
 //! The registry is the owner's alone: `$XDG_RUNTIME_DIR/helirig/runs` when that is set (a
 //! per-user tmpfs on systemd machines), otherwise `/tmp/helirig-<uid>/runs`; every directory is
@@ -13,9 +19,18 @@
 //! nobody else can read, plant or redirect entries. `HELIRIG_RUN_DIR` names the directory
 //! instead (tests use it to stay isolated); it is checked the same way.
 
+use std::fs::{File, TryLockError};
 use std::io::Write;
 use std::os::unix::fs::{DirBuilderExt, MetadataExt, OpenOptionsExt, PermissionsExt};
 use std::path::{Path, PathBuf};
+use std::time::{Duration, SystemTime};
+
+/// The name prefix of an entry being written (see the module doc).
+const STAGING_PREFIX: &str = ".new-";
+
+/// A staging entry nobody holds is removed once it is older than this (its writer died between
+/// creating and locking it); a younger one may be a supervisor about to lock it.
+const STAGING_MAX_AGE: Duration = Duration::from_secs(10);
 
 /// Why the registry cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -118,34 +133,52 @@ pub fn ensure_dir() -> Result<PathBuf, RegistryError> {
     Ok(d)
 }
 
-/// A registry entry. Dropped, it closes what is left of the run's iceoryx2 domain and removes
-/// itself only if nothing of the run is left: on an error path with a node still alive it stays
-/// for a later lookup.
+/// A registry entry, locked for as long as it lives. Dropped, it closes what is left of the
+/// run's iceoryx2 domain and removes itself only if nothing of the run is left: on an error path
+/// with a node still alive it stays (unlocked) for a later lookup.
 #[derive(Debug)]
 pub(crate) struct Registration {
     path: PathBuf,
     run: Option<wire::RunDomain>,
+    /// The open entry: its exclusive lock is released when this closes.
+    _held: File,
 }
 
 impl Registration {
-    /// Registers run `run_id` for this process (an entry of mode 0600 holding the pid).
+    /// Registers run `run_id` for this process in the registry (see [`Registration::new_in`]).
     ///
     /// # Errors
     /// [`RegistryError`]: the registry is not safe to use, or the entry cannot be written.
     pub fn new(run_id: &str) -> Result<Self, RegistryError> {
-        let path = ensure_dir()?.join(run_id);
+        Self::new_in(&ensure_dir()?, run_id)
+    }
+
+    /// Registers run `run_id` in `dir`: an entry of mode 0600 holding the pid, locked
+    /// exclusively before it gets its name.
+    ///
+    /// # Errors
+    /// [`RegistryError::Io`] naming the entry.
+    pub(crate) fn new_in(dir: &Path, run_id: &str) -> Result<Self, RegistryError> {
+        let path = dir.join(run_id);
+        let staging = dir.join(format!("{STAGING_PREFIX}{run_id}"));
         let mut file = std::fs::OpenOptions::new()
             .write(true)
             .create(true)
             .truncate(true)
-            // No one else can plant a symlink here: the directory was just checked to be ours
-            // alone.
+            // No one else can plant a symlink here: the directory was checked to be ours alone.
             .mode(0o600)
-            .open(&path)
-            .map_err(io(&path))?;
-        writeln!(file, "{}", std::process::id()).map_err(io(&path))?;
+            .open(&staging)
+            .map_err(io(&staging))?;
+        // Blocks only while a lookup looks at the staging entry (a shared lock, for a moment).
+        file.lock().map_err(io(&staging))?;
+        writeln!(file, "{}", std::process::id()).map_err(io(&staging))?;
+        std::fs::rename(&staging, &path).map_err(io(&path))?;
         let run = wire::RunId::new(run_id).ok().map(wire::RunDomain::new);
-        Ok(Self { path, run })
+        Ok(Self {
+            path,
+            run,
+            _held: file,
+        })
     }
 }
 
@@ -163,9 +196,44 @@ impl Drop for Registration {
     }
 }
 
-fn alive(pid: &str) -> bool {
-    let pid = pid.trim();
-    !pid.is_empty() && PathBuf::from("/proc").join(pid).exists()
+/// Whether the supervisor that wrote an entry still holds it.
+#[derive(Debug)]
+enum Holder {
+    /// Its lock is held: the supervisor lives.
+    Alive,
+    /// Nobody holds it: its supervisor is gone.
+    Gone,
+    /// The entry went while we looked (its supervisor removed it).
+    Vanished,
+    /// The lock could not be tried (a file system without `flock`?).
+    Unknown(std::io::Error),
+}
+
+/// Tries a shared lock on the entry at `path`: it fails only while the supervisor's exclusive
+/// lock is held, and two lookups at once both get one.
+fn holder(path: &Path) -> Holder {
+    let file = match File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Holder::Vanished,
+        Err(e) => return Holder::Unknown(e),
+    };
+    match file.try_lock_shared() {
+        // Released when `file` closes, at the end of this function.
+        Ok(()) => Holder::Gone,
+        Err(TryLockError::WouldBlock) => Holder::Alive,
+        Err(TryLockError::Error(e)) => Holder::Unknown(e),
+    }
+}
+
+/// Removes a staging entry (see the module doc) that nobody holds and that is older than
+/// [`STAGING_MAX_AGE`].
+fn tidy_staging(path: &Path) {
+    let old = std::fs::symlink_metadata(path)
+        .and_then(|m| m.modified())
+        .is_ok_and(|t| SystemTime::now().duration_since(t).unwrap_or_default() > STAGING_MAX_AGE);
+    if old && matches!(holder(path), Holder::Gone) {
+        let _ = std::fs::remove_file(path);
+    }
 }
 
 /// The registry's view: rigs running, and runs of dead supervisors cleaned up now.
@@ -181,49 +249,14 @@ pub struct Lookup {
     pub pending: Vec<(String, String)>,
 }
 
-/// Looks up the registry, cleaning up after dead supervisors (see the module doc). A registry
-/// that is missing or not safe to use reads as empty.
+/// Looks up the registry, cleaning up after dead supervisors (see the module doc), then sweeps
+/// the domains no entry accounts for (`sweep`). A registry that is missing or not safe to use
+/// reads as empty.
 pub fn lookup() -> Lookup {
-    let Ok(entries) = ensure_dir().and_then(|d| std::fs::read_dir(&d).map_err(io(&d))) else {
+    let Ok(dir) = ensure_dir() else {
         return Lookup::default();
     };
-    let mut found = Lookup::default();
-    for e in entries.flatten() {
-        let path = e.path();
-        let id = e.file_name().to_string_lossy().into_owned();
-        let pid = std::fs::read_to_string(&path).unwrap_or_default();
-        if alive(&pid) {
-            found.running.push(id);
-            continue;
-        }
-        // A name that is no run id is not a run: removed as before.
-        let Ok(run_id) = wire::RunId::new(&id) else {
-            let _ = std::fs::remove_file(&path);
-            continue;
-        };
-        let run = wire::RunDomain::new(run_id);
-        settle(&run);
-        match run.close_domain_state() {
-            Ok(wire::DomainState::Removed) => {
-                found.cleaned.push(id);
-                let _ = std::fs::remove_file(&path);
-            }
-            // Closed already (its last node out does that when it sees its parent gone).
-            Ok(wire::DomainState::Gone) => {
-                let _ = std::fs::remove_file(&path);
-            }
-            // A node still alive or in creation, or a cleanup that failed: the entry stays for
-            // the next lookup.
-            Ok(wire::DomainState::NodesLeft(c)) => found.pending.push((
-                id,
-                format!(
-                    "{} node(s) alive, {} dead, {} being created or inaccessible, {} orphaned",
-                    c.alive, c.dead, c.other, c.orphaned
-                ),
-            )),
-            Err(e) => found.pending.push((id, e.to_string())),
-        }
-    }
+    let mut found = review(&dir);
     // Domains that no entry accounts for (see `sweep`); the runs registered here and alive
     // or pending are not touched.
     let known: Vec<String> = found
@@ -235,10 +268,69 @@ pub fn lookup() -> Lookup {
     found
         .cleaned
         .extend(crate::housekeeping::sweep::sweep(&known));
+    found.cleaned.sort();
+    found
+}
+
+/// The entries of the registry `dir`: the runs whose supervisor holds its entry, and the
+/// runs of dead supervisors, closed now or pending.
+pub(crate) fn review(dir: &Path) -> Lookup {
+    let mut found = Lookup::default();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return found;
+    };
+    for e in entries.flatten() {
+        let path = e.path();
+        let id = e.file_name().to_string_lossy().into_owned();
+        if id.starts_with(STAGING_PREFIX) {
+            tidy_staging(&path);
+            continue;
+        }
+        match holder(&path) {
+            Holder::Alive => found.running.push(id),
+            Holder::Vanished => {}
+            Holder::Unknown(e) => found
+                .pending
+                .push((id, format!("cannot tell whether its supervisor lives: {e}"))),
+            Holder::Gone => close_dead(&path, id, &mut found),
+        }
+    }
     found.running.sort();
     found.cleaned.sort();
     found.pending.sort();
     found
+}
+
+/// Closes the run of the entry at `path`, whose supervisor is gone, and removes the entry once
+/// nothing of the run is left; notes the outcome in `found`.
+fn close_dead(path: &Path, id: String, found: &mut Lookup) {
+    // A name that is no run id is not a run: removed as before.
+    let Ok(run_id) = wire::RunId::new(&id) else {
+        let _ = std::fs::remove_file(path);
+        return;
+    };
+    let run = wire::RunDomain::new(run_id);
+    settle(&run);
+    match run.close_domain_state() {
+        Ok(wire::DomainState::Removed) => {
+            found.cleaned.push(id);
+            let _ = std::fs::remove_file(path);
+        }
+        // Closed already (its last node out does that when it sees its parent gone).
+        Ok(wire::DomainState::Gone) => {
+            let _ = std::fs::remove_file(path);
+        }
+        // A node still alive or in creation, or a cleanup that failed: the entry stays for
+        // the next lookup.
+        Ok(wire::DomainState::NodesLeft(c)) => found.pending.push((
+            id,
+            format!(
+                "{} node(s) alive, {} dead, {} being created or inaccessible, {} orphaned",
+                c.alive, c.dead, c.other, c.orphaned
+            ),
+        )),
+        Err(e) => found.pending.push((id, e.to_string())),
+    }
 }
 
 /// How long a node of a dead supervisor may take to finish removing its own files once it has
@@ -261,3 +353,6 @@ fn settle(run: &wire::RunDomain) {
 pub fn running() -> Vec<String> {
     lookup().running
 }
+
+#[cfg(test)]
+mod tests;

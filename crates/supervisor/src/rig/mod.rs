@@ -64,6 +64,9 @@ pub struct RigOptions {
     /// The Zenoh endpoint of a remote bridge (`tcp/HOST:PORT`): every controller of the run is
     /// started there, behind a local stand-in (`[controller] remote`, `--remote-controller`).
     pub remote_controller: Option<String>,
+    /// The TLS files the stand-ins authenticate with on a `tls/` endpoint (`[controller.tls]`,
+    /// `--tls-ca/--tls-cert/--tls-key`).
+    pub remote_tls: Option<wire::remote::TlsFiles>,
 }
 
 /// Why the rig could not fly.

@@ -160,6 +160,12 @@ fn stand_in_args(
         "--name".into(),
         name.into(),
     ];
+    if let Some(tls) = &opts.remote_tls {
+        for which in wire::remote::TlsFile::ALL {
+            outer.push(which.flag().into());
+            outer.push(tls.path(which).to_string_lossy().into_owned());
+        }
+    }
     outer.extend(loop_args("controller", opts, spin));
     outer.push("--".into());
     outer.push(match program {

@@ -52,6 +52,87 @@ pub struct LaunchRequest {
     pub env: Vec<(String, String)>,
 }
 
+/// The environment variables a launch request may set for its node (the stand-in forwards
+/// these alone; a request naming another is refused).
+pub const FORWARDED_ENV: [&str; 1] = ["HELIRIG_BUMPLESS"];
+
+/// Why a launch request is refused before anything is started, naming the field.
+#[derive(Debug, thiserror::Error)]
+pub enum LaunchRequestError {
+    /// Not JSON, or not a request's JSON (a missing, unknown or mistyped field).
+    #[error("launch request: {0}")]
+    Json(#[from] serde_json::Error),
+    /// Another wire version.
+    #[error("launch request of wire version {found}, this side speaks {expected}")]
+    WireVersion {
+        /// The request's.
+        found: u32,
+        /// This side's.
+        expected: u32,
+    },
+    /// A field whose value cannot be acted on.
+    #[error("launch request: field {field}: {reason}")]
+    Field {
+        /// The field.
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// True for a name that may go into a Zenoh key, a thread name and a log line as it is:
+/// 1–64 characters of `[a-z0-9_-]`.
+fn plain_name(name: &str) -> bool {
+    let ok = |c: char| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '-';
+    !name.is_empty() && name.len() <= 64 && name.chars().all(ok)
+}
+
+impl LaunchRequest {
+    /// Reads a request off the link and checks every field a remote bridge acts on: the wire
+    /// version, the run id, node and link names (they go into Zenoh keys and thread names),
+    /// the program, `--run <ID>` among the arguments, and the environment
+    /// ([`FORWARDED_ENV`] only).
+    ///
+    /// # Errors
+    /// [`LaunchRequestError`] naming the field.
+    pub fn decode(bytes: &[u8]) -> Result<Self, LaunchRequestError> {
+        let r: Self = serde_json::from_slice(bytes)?;
+        if r.wire_version != crate::WIRE_VERSION {
+            return Err(LaunchRequestError::WireVersion {
+                found: r.wire_version,
+                expected: crate::WIRE_VERSION,
+            });
+        }
+        r.problem().map_or(Ok(r), |(field, reason)| {
+            Err(LaunchRequestError::Field { field, reason })
+        })
+    }
+
+    /// The first field that cannot be acted on, and why.
+    fn problem(&self) -> Option<(&'static str, String)> {
+        if crate::RunId::new(&self.run_id).is_err() {
+            return Some(("run_id", format!("{:?} is not a run id", self.run_id)));
+        }
+        for (field, name) in [("node", &self.node), ("link", &self.link)] {
+            if !plain_name(name) {
+                return Some((field, format!("{name:?} is not 1-64 of [a-z0-9_-]")));
+            }
+        }
+        if let Program::Path(p) = &self.program
+            && (p.is_empty() || p.contains('\0'))
+        {
+            return Some(("program", format!("{p:?} is no program")));
+        }
+        if rewrite_run(&self.args, "x").is_none() || self.args.iter().any(|a| a.contains('\0')) {
+            return Some(("args", "need `--run <ID>` and no NUL byte".to_owned()));
+        }
+        self.env
+            .iter()
+            .find(|(k, v)| !FORWARDED_ENV.contains(&k.as_str()) || v.contains('\0'))
+            .map(|(k, _)| ("env", format!("{k:?} is not forwarded ({FORWARDED_ENV:?})")))
+    }
+}
+
 /// The remote bridge's answer.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
