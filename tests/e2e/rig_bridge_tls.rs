@@ -46,10 +46,18 @@ fn tls_settings_are_checked_in_every_build() {
     };
     let bare = run("tls/127.0.0.1:7447", &[]);
     assert_eq!(bare.status.code(), Some(2), "{}", text(&bare));
-    assert!(text(&bare).contains("needs the link's certificates"), "{}", text(&bare));
+    assert!(
+        text(&bare).contains("needs the link's certificates"),
+        "{}",
+        text(&bare)
+    );
     let plain = run("tcp/127.0.0.1:7447", &flags);
     assert_eq!(plain.status.code(), Some(2), "{}", text(&plain));
-    assert!(text(&plain).contains("use tls/127.0.0.1:7447"), "{}", text(&plain));
+    assert!(
+        text(&plain).contains("use tls/127.0.0.1:7447"),
+        "{}",
+        text(&plain)
+    );
     if cfg!(feature = "zenoh") {
         return;
     }

@@ -1,9 +1,28 @@
 //! One tick of a run as recorded ([`TickRecord`]: what the loop saw and did), and the
 //! `--record` file that holds a run's ticks ([`file`](mod@file): its writer and its public
 //! reader). The in-process loop produces records directly; the multi-process supervisor
-//! assembles them from the samples it subscribes to.
+//! assembles them from the samples it subscribes to. [`EventKind`] names what its events are.
 
 pub mod file;
+
+/// What kind of thing happened in a run, for whoever shows its events (the supervisor hands
+/// them out; the Rerun stream puts the safety net's on an entity of its own).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// The run started or stopped.
+    Run,
+    /// A swap started, happened or was refused.
+    Swap,
+    /// A fault was injected.
+    Fault,
+    /// A node died, or was restarted.
+    Death,
+    /// The safety net: its fallback started, or it tripped.
+    Safety,
+    /// Anything else (a key pressed).
+    Note,
+}
 
 use serde::{Deserialize, Serialize};
 
@@ -49,4 +68,18 @@ pub struct TickRecord {
     pub loop_latency_us: f64,
     /// Tick send time minus its deadline, µs (0 in lockstep and in-process).
     pub tick_jitter_us: f64,
+    /// What the servos were asked for over tick k, rad (the command applied, or held).
+    pub servo_demand_rad: [f64; 4],
+    /// Bit i: servo i was at its rate limit over tick k.
+    pub rate_limited_mask: u32,
+    /// Bit i: channel i (u, v, w) of the measurement was dropped at tick k (a sensor dropout).
+    pub dropped_mask: u32,
+    /// The estimator's innovation at tick k (0 for a prediction), ft/s.
+    pub innovation_ftps: [f64; 3],
+    /// Its normalized innovation squared νᵀ S⁻¹ ν (0 for a prediction).
+    pub nis: f64,
+    /// Turbulence and discrete gusts of tick k, body axes, ft/s.
+    pub gust_body_ftps: [f64; 3],
+    /// Steady wind of tick k, north-east-down, ft/s.
+    pub wind_ned_ftps: [f64; 3],
 }

@@ -139,6 +139,73 @@ pub struct SwapSummary {
     pub jump_rad: Option<f64>,
 }
 
+/// The safety net of a run: every trip, and how close the flight came to each limit.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SafetySummary {
+    /// The trips, in order.
+    pub trips: Vec<TripSummary>,
+    /// The largest reading of each limit over the run (the margins to set limits by).
+    #[serde(default)]
+    pub peaks: crate::policy::safety::Peaks,
+}
+
+/// One trip of the safety net.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TripSummary {
+    /// The tick of the record that breached the envelope.
+    pub tick: u64,
+    /// Which limit (`attitude`, `velocity_error`, `position_error`, `saturation`,
+    /// `innovation`, `held_ticks`, `bad_command`).
+    pub limit: String,
+    /// The value that breached it (deg, ft/s, ft, s, NIS, ticks, rad).
+    pub value: f64,
+    /// The limit's bound.
+    pub bound: f64,
+    /// The controller that was flying (kind, declared name, or `external`).
+    pub from: String,
+    /// The fallback that took over (`none`: the run stopped).
+    pub to: String,
+}
+
+/// The air a run flew: the σ realized per axis.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct AtmosphereSummary {
+    /// σ of the continuous turbulence in u, v, w over the run, ft/s (the discrete gusts and
+    /// the steady wind are deterministic: not in it).
+    pub sigma_ftps: Uvw,
+    /// σ of the roll-rate turbulence, rad/s (0 unless modelled).
+    pub sigma_roll_radps: f64,
+}
+
+/// What the servos did: the time each spent at its rate limit.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ServoSummary {
+    /// Time at the rate limit, s, per input.
+    pub rate_limited_s: Inputs,
+}
+
+/// What the sensors did: the ticks each delivered nothing, and what the loop did about it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct SensorSummary {
+    /// Ticks without a delivered value (dropout, or latency filling), per channel.
+    pub dropouts: DropoutCounts,
+    /// Estimates the Kalman filter predicted without a measurement update.
+    pub predicted_estimates: u64,
+    /// Measurements an output-feedback controller held (at least one channel held).
+    pub held_measurements: u64,
+}
+
+/// Ticks without a delivered value, per channel.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DropoutCounts {
+    /// u.
+    pub u: u64,
+    /// v.
+    pub v: u64,
+    /// w.
+    pub w: u64,
+}
+
 /// Percentiles of each part of the loop latency (see `rig::assembler::Hops`), µs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct HopLatency {
@@ -219,6 +286,18 @@ pub struct RunSummary {
     /// printed at exit, its exit status and whether the supervisor had to kill it.
     #[serde(default)]
     pub nodes: Vec<nodes::NodeSummary>,
+    /// The air flown (`None` in calm air).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atmosphere: Option<AtmosphereSummary>,
+    /// The safety net's trips (absent: the run had none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub safety: Option<SafetySummary>,
+    /// The servos.
+    #[serde(default)]
+    pub servos: ServoSummary,
+    /// The sensors.
+    #[serde(default)]
+    pub sensors: SensorSummary,
     /// Real-time scheduling: the kernel, and what each process actually got (called
     /// `realtime` before 2026-12-19).
     #[serde(default, alias = "realtime")]
@@ -255,6 +334,10 @@ pub struct RigOutcome {
     pub final_controller: String,
     /// What the supervisor's clock thread got and what happened to it during the tick loop.
     pub clock: scheduling::ClockReport,
+    /// The σ of the air flown per axis (u, v, w ft/s, p rad/s); `None` in calm air.
+    pub air_sigma: Option<[f64; 4]>,
+    /// The safety net's trips (`None`: the run had no safety net).
+    pub safety: Option<SafetySummary>,
 }
 
 /// The summary of a flown run.
@@ -303,11 +386,46 @@ pub(crate) fn summarize(
         interrupted: o.interrupted,
         fatal: o.fatal.clone(),
         nodes: nodes::node_summaries(&o.node_exits),
+        atmosphere: o.air_sigma.map(|s| AtmosphereSummary {
+            sigma_ftps: Uvw {
+                u: s[0],
+                v: s[1],
+                w: s[2],
+            },
+            sigma_roll_radps: s[3],
+        }),
+        safety: o.safety.clone(),
+        servos: servo_summary(&o.stats.instruments(), config.ts_s),
+        sensors: SensorSummary {
+            dropouts: {
+                let d = o.stats.instruments().dropped;
+                DropoutCounts {
+                    u: d[0],
+                    v: d[1],
+                    w: d[2],
+                }
+            },
+            predicted_estimates: nodes::counter_total(&o.node_exits, "predicted_only"),
+            held_measurements: nodes::counter_total(&o.node_exits, "held_measurements"),
+        },
         scheduling: scheduling::SchedulingSummary::of(
             &o.clock,
             o.node_exits
                 .iter()
                 .map(|e| e.report.as_ref().and_then(|r| r.scheduling.as_ref())),
         ),
+    }
+}
+
+/// The servos' rate-limit time from the ticks counted.
+fn servo_summary(t: &tally::InstrumentTicks, ts_s: f64) -> ServoSummary {
+    let s = |i: usize| t.rate_limited[i] as f64 * ts_s;
+    ServoSummary {
+        rate_limited_s: Inputs {
+            lat: s(0),
+            lon: s(1),
+            ped: s(2),
+            col: s(3),
+        },
     }
 }
