@@ -169,7 +169,13 @@ impl Scenario {
             && let Err(e) = a.get_ref().validate()
         {
             let key = error_key(&e.to_string());
-            return Err(problem(&key, a.span(), e.to_string()));
+            // The line of the value's own table (`[[atmosphere.gust]]` number N,
+            // `[atmosphere.turbulence]`), not `[atmosphere]`'s ten lines above (found by
+            // fuzzing the scenario file); `[atmosphere]`'s when written inline.
+            let span = Some(atmosphere_table_span(text, &key))
+                .filter(|s| *s != (0..0))
+                .unwrap_or(a.span());
+            return Err(problem(&key, span, e.to_string()));
         }
         let servos = [
             ("lat", &self.servo.lat),
@@ -203,6 +209,40 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The span of the header of the table that holds `key` (`atmosphere.gust[1].start_s` → the
+/// second `[[atmosphere.gust]]`, `atmosphere.turbulence.model` → `[atmosphere.turbulence]`),
+/// `0..0` if it has none of its own.
+fn atmosphere_table_span(text: &str, key: &str) -> std::ops::Range<usize> {
+    let Some((table, _field)) = key.rsplit_once('.') else {
+        return 0..0;
+    };
+    let Some((array, index)) = table
+        .strip_suffix(']')
+        .and_then(|t| t.split_once('['))
+        .and_then(|(name, i)| Some((name, i.parse::<usize>().ok()?)))
+    else {
+        return table_span(text, table);
+    };
+    let mut offset = 0;
+    let mut seen = 0;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim_start();
+        let header = t
+            .strip_prefix("[[")
+            .and_then(|r| r.split("]]").next())
+            .is_some_and(|h| h.trim() == array);
+        if header {
+            if seen == index {
+                let start = offset + (line.len() - t.len());
+                return start..start + t.trim_end().len();
+            }
+            seen += 1;
+        }
+        offset += line.len();
+    }
+    0..0
 }
 
 /// The dotted key an instrument or atmosphere error starts with (`servo.lat.rate_limit_radps

@@ -241,3 +241,25 @@ fn a_nan_weight_design_sigma_or_lead_is_refused_by_name() {
         assert!(e.contains(&format!("field `{field}`")), "{to}: {e}");
     }
 }
+
+#[test]
+fn a_mistyped_value_in_a_tagged_table_names_the_table() {
+    // Found by the first target: inside `[reference]` (an internally tagged enum) the parser
+    // points at the table's header, not the value, and its message named no field at all.
+    let helix = scenario::file::SHIPPED[0].1;
+    let from = "speed_ftps = 5.0";
+    assert!(helix.contains(from), "{from}");
+    let text = helix.replace(from, "speed_ftps = \"fast\"");
+    let e = Scenario::parse(&text, PATH)
+        .expect_err("a string speed")
+        .to_string();
+    let header = text
+        .lines()
+        .position(|l| l.trim() == "[reference]")
+        .map(|i| i + 1)
+        .expect("a [reference] header");
+    assert!(
+        e.starts_with(&format!("{PATH}:{header}:")) && e.contains("field `reference`"),
+        "{e}"
+    );
+}
