@@ -42,7 +42,8 @@ fn seq_of(sample: &Sample) -> Option<u64> {
     Some(u64::from_le_bytes(bytes.get(..8)?.try_into().ok()?))
 }
 
-/// Times `count` pings, `period` apart, over `endpoint` (`tcp/HOST:PORT`; both sessions in
+/// Times `count` pings, `period` apart, over the plain `endpoint` (`tcp/HOST:PORT`, as the
+/// bench's loopback bridge listens on; both sessions in
 /// this process, the echo on Zenoh's own threads as the remote bridge's relays are).
 ///
 /// # Errors
@@ -51,7 +52,7 @@ fn seq_of(sample: &Sample) -> Option<u64> {
 pub fn ping_pong(endpoint: &str, count: usize, period: Duration) -> Result<PingPong, BridgeError> {
     let root = format!("helirig/floor/{}", std::process::id());
     let (ping_key, pong_key) = (format!("{root}/ping"), format!("{root}/pong"));
-    let echo_side = link::open(Role::Listen, endpoint)?;
+    let echo_side = link::open(Role::Listen, endpoint, None)?;
     let echo = link::publisher(&echo_side, pong_key.clone())?;
     let _echoing = echo_side
         .declare_subscriber(ping_key.clone())
@@ -60,7 +61,7 @@ pub fn ping_pong(endpoint: &str, count: usize, period: Duration) -> Result<PingP
         })
         .wait()
         .map_err(zenoh_err("declare the echo"))?;
-    let ping_side = link::open(Role::Connect(CONNECT_WAIT), endpoint)?;
+    let ping_side = link::open(Role::Connect(CONNECT_WAIT), endpoint, None)?;
     let pinger = link::publisher(&ping_side, ping_key)?;
     let (tx, rx) = mpsc::channel::<u64>();
     let _pongs = ping_side

@@ -5,6 +5,7 @@
 mod c2d_scipy_refs;
 mod gust_entry;
 mod model_check_values;
+mod model_fuzz;
 mod plant_node;
 mod servo_sensor;
 mod uncertain_params;

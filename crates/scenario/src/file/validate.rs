@@ -10,6 +10,8 @@ impl Scenario {
         self.check_timing()?;
         self.check_noise_and_faults(text)?;
         self.check_controllers(text)?;
+        self.check_remote(text, base_dir)?;
+        self.check_weights(text)?;
         self.check_realtime()?;
         self.check_air_and_instruments(text)?;
         self.check_uncertainty(text)
@@ -85,6 +87,9 @@ impl Scenario {
             .measurement_sigma_ftps
             .iter()
             .chain(std::iter::once(&n.process_sigma))
+            // The design's own sigmas too (a NaN there reached the nodes as JSON null).
+            .chain(n.design_measurement_sigma_ftps.iter().flatten())
+            .chain(n.design_process_sigma.iter())
             .all(|v| v.is_finite() && *v >= 0.0);
         if !sigmas_ok {
             return Err(problem(
@@ -176,7 +181,13 @@ impl Scenario {
             && let Err(e) = a.get_ref().validate()
         {
             let key = error_key(&e.to_string());
-            return Err(problem(&key, a.span(), e.to_string()));
+            // The line of the value's own table (`[[atmosphere.gust]]` number N,
+            // `[atmosphere.turbulence]`), not `[atmosphere]`'s ten lines above (found by
+            // fuzzing the scenario file); `[atmosphere]`'s when written inline.
+            let span = Some(atmosphere_table_span(text, &key))
+                .filter(|s| *s != (0..0))
+                .unwrap_or(a.span());
+            return Err(problem(&key, span, e.to_string()));
         }
         let servos = [
             ("lat", &self.servo.lat),
@@ -210,6 +221,40 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The span of the header of the table that holds `key` (`atmosphere.gust[1].start_s` → the
+/// second `[[atmosphere.gust]]`, `atmosphere.turbulence.model` → `[atmosphere.turbulence]`),
+/// `0..0` if it has none of its own.
+fn atmosphere_table_span(text: &str, key: &str) -> std::ops::Range<usize> {
+    let Some((table, _field)) = key.rsplit_once('.') else {
+        return 0..0;
+    };
+    let Some((array, index)) = table
+        .strip_suffix(']')
+        .and_then(|t| t.split_once('['))
+        .and_then(|(name, i)| Some((name, i.parse::<usize>().ok()?)))
+    else {
+        return table_span(text, table);
+    };
+    let mut offset = 0;
+    let mut seen = 0;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim_start();
+        let header = t
+            .strip_prefix("[[")
+            .and_then(|r| r.split("]]").next())
+            .is_some_and(|h| h.trim() == array);
+        if header {
+            if seen == index {
+                let start = offset + (line.len() - t.len());
+                return start..start + t.trim_end().len();
+            }
+            seen += 1;
+        }
+        offset += line.len();
+    }
+    0..0
 }
 
 /// The dotted key an instrument or atmosphere error starts with (`servo.lat.rate_limit_radps
@@ -271,14 +316,10 @@ fn key_span_after(text: &str, from: usize, key: &str) -> Option<std::ops::Range<
     None
 }
 
-/// What is wrong with a bridge endpoint, if anything: it must be `tcp/HOST:PORT` or
-/// `udp/HOST:PORT` (the transports the bridge is built with).
+/// What is wrong with a bridge endpoint, if anything: it must be `tls/HOST:PORT`, or the plain
+/// `tcp/HOST:PORT` or `udp/HOST:PORT` (see `wire::remote::link`).
 pub fn endpoint_problem(endpoint: &str) -> Option<String> {
-    let rest = endpoint
-        .strip_prefix("tcp/")
-        .or_else(|| endpoint.strip_prefix("udp/"));
-    let ok = rest
-        .and_then(|r| r.rsplit_once(':'))
-        .is_some_and(|(host, port)| !host.is_empty() && port.parse::<u16>().is_ok_and(|p| p > 0));
-    (!ok).then(|| format!("{endpoint:?} is not a Zenoh endpoint tcp/HOST:PORT or udp/HOST:PORT"))
+    wire::remote::LinkEndpoint::parse(endpoint)
+        .err()
+        .map(|e| e.to_string())
 }
