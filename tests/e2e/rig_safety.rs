@@ -301,8 +301,12 @@ fn a_nan_command_trips_at_once_and_hold_stops_the_run() {
         .as_array()
         .and_then(|n| n.iter().find(|n| n["node"] == "controller-1"))
         .expect("controller-1");
-    assert_eq!(
-        first["commands"], 2000,
+    // Kept, commanding to the end: a stopped offender sends about 12 commands, a kept one
+    // nearly 2,000. In lockstep nothing waits for a kept offender (its commands are never
+    // applied), so it may skip a tick when its queue runs ahead of it (CI saw 1,997 and 3 gaps).
+    let commands = first["commands"].as_u64().expect("commands");
+    assert!(
+        (1000..=2000).contains(&commands),
         "kept, commanding to the end: {first}"
     );
     assert_eq!(first["killed"], false, "{first}");
