@@ -96,22 +96,23 @@ fn bench_reports_every_part_of_the_budget() {
     assert_eq!(busy_processes(), 0, "the load is stopped with the bench");
 }
 
+/// The shortest bench that flies the safety net: one plain and one netted run of 1 s.
+const SHORT_SAFETY_BENCH: &[&str] = &[
+    "--lockstep-s",
+    "1",
+    "--real-time-s",
+    "1",
+    "--design-repeats",
+    "1",
+    "--scheduling",
+    "other",
+    "--safety",
+];
+
 #[test]
 fn bench_flies_the_safety_net_right_after_the_same_run_without_it() {
     let _machine = crate::common::shared();
-    let out = helirig(&[
-        "bench",
-        "--json",
-        "--lockstep-s",
-        "1",
-        "--real-time-s",
-        "1",
-        "--design-repeats",
-        "1",
-        "--scheduling",
-        "other",
-        "--safety",
-    ]);
+    let out = helirig(&[&["bench", "--json"], SHORT_SAFETY_BENCH].concat());
     assert!(out.status.success(), "{}", text(&out));
     let r: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
     let parts = r["real_time"].as_array().expect("real-time runs");
@@ -129,18 +130,7 @@ fn bench_flies_the_safety_net_right_after_the_same_run_without_it() {
         assert!(part["loop_latency_us"]["p50"].as_f64().expect("p50") > 0.0);
     }
     // The text report puts the two side by side as a ratio.
-    let out = helirig(&[
-        "bench",
-        "--lockstep-s",
-        "1",
-        "--real-time-s",
-        "1",
-        "--design-repeats",
-        "1",
-        "--scheduling",
-        "other",
-        "--safety",
-    ]);
+    let out = helirig(&[&["bench"], SHORT_SAFETY_BENCH].concat());
     assert!(out.status.success(), "{}", text(&out));
     let report = String::from_utf8_lossy(&out.stdout);
     assert!(

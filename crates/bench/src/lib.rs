@@ -294,7 +294,7 @@ fn real_time_parts(
     let _load = Load::start(&req.exe, plan.load).map_err(spawn_err("busy load"))?;
     let (remote, link_floor) = if plan.remote {
         let endpoint = loopback::endpoint();
-        let ticks = (req.config.duration_s / req.config.ts_s).round().max(1.0) as usize;
+        let ticks = req.config.ticks().max(1) as usize;
         let floor = loopback::link_floor(&req.exe, &endpoint, ticks, req.config.ts_s)?;
         let bridge = loopback::LoopbackBridge::start(&req.exe, endpoint)
             .map_err(spawn_err("remote bridge"))?;
@@ -343,7 +343,7 @@ const MAX_FLOOR_WAKES: usize = 6000;
 /// The one-wake floor for run `r`: its clock thread's request, one wake per tick of the run
 /// (at most [`MAX_FLOOR_WAKES`]).
 fn wake_floor(r: &RunRequest) -> std::io::Result<scheduling::floor::WakeFloor> {
-    let ticks = (r.config.duration_s / r.config.ts_s).round().max(1.0) as usize;
+    let ticks = r.config.ticks().max(1) as usize;
     let wakes = ticks.min(MAX_FLOOR_WAKES);
     scheduling::floor::one_wake(
         &r.config.realtime.supervisor_request(false),
