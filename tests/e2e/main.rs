@@ -22,6 +22,7 @@ mod rig_python_swap;
 mod rig_realtime;
 mod rig_safety;
 mod rig_scheduling;
+mod rig_standby;
 mod rig_swap;
 mod rig_trust;
 mod rig_weather;

@@ -108,6 +108,11 @@ pub struct DiscreteController {
     x_c: DVector<f64>,
     limit_rad: f64,
     anti_windup: bool,
+    /// Reused between ticks: x_c\[k+1\] while it is summed, and one product of each length
+    /// (by `mul_to`, which is what `*` does: the bits of the plain expressions).
+    next: DVector<f64>,
+    product_state: DVector<f64>,
+    product_input: DVector<f64>,
 }
 
 impl DiscreteController {
@@ -117,12 +122,15 @@ impl DiscreteController {
     /// [`FormError`] if the form is inconsistent.
     pub fn new(form: RuntimeForm, limit_rad: f64, anti_windup: bool) -> Result<Self, FormError> {
         form.validate()?;
-        let x_c = DVector::zeros(form.n_states());
+        let (n, nu) = (form.n_states(), form.n_inputs());
         Ok(Self {
             form,
-            x_c,
+            x_c: DVector::zeros(n),
             limit_rad,
             anti_windup,
+            next: DVector::zeros(n),
+            product_state: DVector::zeros(n),
+            product_input: DVector::zeros(nu),
         })
     }
 
@@ -142,17 +150,22 @@ impl DiscreteController {
     ///
     /// `e` must have [`RuntimeForm::n_e`] entries (checked by the node before calling).
     pub fn step(&mut self, e: &DVector<f64>) -> StepOutput {
-        let unsaturated_rad = &self.form.cc * &self.x_c + &self.form.dc * e;
+        let f = &self.form;
+        let mut unsaturated_rad = &f.cc * &self.x_c;
+        f.dc.mul_to(e, &mut self.product_input);
+        unsaturated_rad += &self.product_input;
         let limit = self.limit_rad;
         let u_rad = unsaturated_rad.map(|v| v.clamp(-limit, limit));
         let saturated = unsaturated_rad.iter().any(|v| v.abs() > limit);
-        let mut next = &self.form.ac * &self.x_c + &self.form.bc * e;
+        f.ac.mul_to(&self.x_c, &mut self.next);
+        f.bc.mul_to(e, &mut self.product_state);
+        self.next += &self.product_state;
         if self.anti_windup && saturated {
-            for i in 0..self.form.n_integrators {
-                next[i] = self.x_c[i];
+            for i in 0..f.n_integrators {
+                self.next[i] = self.x_c[i];
             }
         }
-        self.x_c = next;
+        std::mem::swap(&mut self.x_c, &mut self.next);
         StepOutput {
             u_rad,
             unsaturated_rad,

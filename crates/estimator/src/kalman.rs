@@ -119,6 +119,20 @@ pub struct KalmanFilter {
     /// S⁻¹ of the current prior (constant in steady state).
     s_inv: DMatrix<f64>,
     started: bool,
+    /// Reused between steps so that a steady-state step allocates only its output (each
+    /// product by `mul_to`, which is what `*` does: the bits of the plain expressions).
+    scratch: Scratch,
+}
+
+/// Buffers of one step's products.
+#[derive(Debug, Clone)]
+struct Scratch {
+    /// x̂[k|k−1] (n).
+    x_prior: DVector<f64>,
+    /// A product with n entries.
+    state: DVector<f64>,
+    /// A product with p entries.
+    output: DVector<f64>,
 }
 
 impl KalmanFilter {
@@ -142,13 +156,18 @@ impl KalmanFilter {
             p_post: design.p_post.clone(),
             s_inv: innovation_inverse(plant.c(), &design.p, &noise.v),
             started: false,
+            scratch: Scratch {
+                x_prior: DVector::zeros(plant.n_states()),
+                state: DVector::zeros(plant.n_states()),
+                output: DVector::zeros(plant.n_outputs()),
+            },
         }
     }
 
     /// The update for tick k: predict with the command of tick k−1 (`u_prev_rad`; ignored at the
     /// first call, where the prior is x̂[0|−1] = 0), then correct with `y[k]`.
     pub fn step(&mut self, y: &DVector<f64>, u_prev_rad: &DVector<f64>) -> FilterOutput {
-        let x_prior = self.predict_prior(u_prev_rad);
+        self.predict_prior(u_prev_rad);
         if self.mode == FilterMode::TimeVarying {
             let s = &self.h * &self.p_prior * self.h.transpose() + &self.v;
             // V is positive definite, so S is; keep the previous gain if round-off says otherwise.
@@ -161,9 +180,15 @@ impl KalmanFilter {
             self.p_post =
                 &i_mh * &self.p_prior * i_mh.transpose() + &self.m * &self.v * self.m.transpose();
         }
-        let innovation = y - &self.h * &x_prior;
-        self.x_post = &x_prior + &self.m * &innovation;
-        let nis = innovation.dot(&(&self.s_inv * &innovation));
+        let sc = &mut self.scratch;
+        // ν = y − H x̂⁻; x̂ = x̂⁻ + M ν; NIS = νᵀ S⁻¹ ν.
+        self.h.mul_to(&sc.x_prior, &mut sc.output);
+        let innovation = y - &sc.output;
+        self.m.mul_to(&innovation, &mut sc.state);
+        self.x_post.copy_from(&sc.x_prior);
+        self.x_post += &sc.state;
+        self.s_inv.mul_to(&innovation, &mut sc.output);
+        let nis = innovation.dot(&sc.output);
         FilterOutput {
             x_hat: self.x_post.clone(),
             p_diag: self.p_post.diagonal(),
@@ -176,11 +201,11 @@ impl KalmanFilter {
     /// command of tick k−1, no correction (x̂[k|k] = x̂[k|k−1]; P[k|k] = P[k|k−1] in the
     /// time-varying mode, which then grows while the dropout lasts).
     pub fn predict(&mut self, u_prev_rad: &DVector<f64>) -> FilterOutput {
-        let x_prior = self.predict_prior(u_prev_rad);
+        self.predict_prior(u_prev_rad);
         if self.mode == FilterMode::TimeVarying {
             self.p_post = self.p_prior.clone();
         }
-        self.x_post = x_prior;
+        self.x_post.copy_from(&self.scratch.x_prior);
         FilterOutput {
             x_hat: self.x_post.clone(),
             p_diag: self.p_post.diagonal(),
@@ -189,18 +214,21 @@ impl KalmanFilter {
         }
     }
 
-    /// x̂[k|k−1] (and, time-varying, P[k|k−1]) from the last posterior and `u_prev_rad`.
-    fn predict_prior(&mut self, u_prev_rad: &DVector<f64>) -> DVector<f64> {
-        let x_prior = if self.started {
-            &self.f * &self.x_post + &self.g * u_prev_rad
+    /// x̂[k|k−1] into the scratch (and, time-varying, P[k|k−1]) from the last posterior and
+    /// `u_prev_rad`.
+    fn predict_prior(&mut self, u_prev_rad: &DVector<f64>) {
+        let sc = &mut self.scratch;
+        if self.started {
+            self.f.mul_to(&self.x_post, &mut sc.x_prior);
+            self.g.mul_to(u_prev_rad, &mut sc.state);
+            sc.x_prior += &sc.state;
         } else {
-            DVector::zeros(self.x_post.len())
-        };
+            sc.x_prior.fill(0.0);
+        }
         if self.started && self.mode == FilterMode::TimeVarying {
             self.p_prior = &self.f * &self.p_post * self.f.transpose() + &self.qn;
         }
         self.started = true;
-        x_prior
     }
 
     /// Sets the estimate (used when a restarted estimator picks up a running loop).

@@ -108,6 +108,39 @@ pub struct PlantSim {
     position_world_ft: [f64; 3],
     psi_rad: f64,
     last_demand_rad: [f64; N_INPUTS],
+    /// Reused between ticks so that a tick allocates nothing (each product is computed with
+    /// `mul_to`, which is what `*` does, so the bits are those of the plain expression).
+    scratch: Scratch,
+}
+
+/// Buffers of one tick's products.
+#[derive(Debug, Clone)]
+struct Scratch {
+    /// x\[k+1\] while it is summed.
+    next: DVector<f64>,
+    /// One product of a matrix and a tick's vector (n).
+    product: DVector<f64>,
+    /// u\[k\] (4).
+    u: DVector<f64>,
+    /// w\[k\] (columns of Γ).
+    w: DVector<f64>,
+    /// The air in body axes (3).
+    air: DVector<f64>,
+    /// H x\[k\] (3).
+    y: DVector<f64>,
+}
+
+impl Scratch {
+    fn new(n_states: usize, n_noise: usize) -> Self {
+        Self {
+            next: DVector::zeros(n_states),
+            product: DVector::zeros(n_states),
+            u: DVector::zeros(N_INPUTS),
+            w: DVector::zeros(n_noise),
+            air: DVector::zeros(3),
+            y: DVector::zeros(N_OUTPUTS),
+        }
+    }
 }
 
 impl PlantSim {
@@ -115,10 +148,12 @@ impl PlantSim {
     /// ideal servos and sensors and no entry for the air.
     pub fn new(plant: &StateSpace, noise_entry: ProcessNoiseEntry) -> Self {
         let ts_s = plant.ts_s().unwrap_or(0.01);
+        let gamma = noise_entry.gamma(plant);
         Self {
+            scratch: Scratch::new(plant.n_states(), gamma.ncols()),
             f: plant.a().clone(),
             g: plant.b().clone(),
-            gamma: noise_entry.gamma(plant),
+            gamma,
             h: plant.c().clone(),
             ts_s,
             gust: DMatrix::zeros(plant.n_states(), 3),
@@ -192,7 +227,8 @@ impl PlantSim {
     /// with their bias, drift, quantization and latency, and deliver unless dropped out
     /// (`crate::sensor` has the stages). With ideal sensors it is `H x[k] + v[k]`.
     pub fn measure(&mut self, v_ftps: &[f64; N_OUTPUTS], sensors: &SensorInput) -> Measured {
-        let y = &self.h * &self.x;
+        self.h.mul_to(&self.x, &mut self.scratch.y);
+        let y = &self.scratch.y;
         let mut measured = Measured {
             y_ftps: [0.0; N_OUTPUTS],
             dropped_mask: 0,
@@ -235,15 +271,25 @@ impl PlantSim {
             self.x[ix::R],
             self.ts_s,
         );
-        let w_vec = DVector::from_fn(self.gamma.ncols(), |i, _| w.get(i).copied().unwrap_or(0.0));
-        let u_vec = DVector::from_row_slice(&u);
-        let mut next = &self.f * &self.x + &self.g * u_vec + &self.gamma * w_vec;
+        let sc = &mut self.scratch;
+        for (i, wi) in sc.w.iter_mut().enumerate() {
+            *wi = w.get(i).copied().unwrap_or(0.0);
+        }
+        sc.u.copy_from_slice(&u);
+        // next = F x + G u + Γ w, summed in that order.
+        self.f.mul_to(&self.x, &mut sc.next);
+        self.g.mul_to(&sc.u, &mut sc.product);
+        sc.next += &sc.product;
+        self.gamma.mul_to(&sc.w, &mut sc.product);
+        sc.next += &sc.product;
         // Calm air adds nothing: skipped, so that a run without an atmosphere steps exactly as
         // before the air had an entry.
         if v_air.iter().any(|v| *v != 0.0) {
-            next += &self.gust * DVector::from_row_slice(&v_air);
+            sc.air.copy_from_slice(&v_air);
+            self.gust.mul_to(&sc.air, &mut sc.product);
+            sc.next += &sc.product;
         }
-        self.x = next;
+        std::mem::swap(&mut self.x, &mut sc.next);
         self.last_demand_rad = demand;
         Applied {
             u_rad: u,
@@ -257,12 +303,10 @@ impl PlantSim {
     /// The servos' step for `demand`: the applied input and the masks of the inputs at their
     /// position and at their rate limit.
     fn actuate(&mut self, demand: [f64; N_INPUTS]) -> ([f64; N_INPUTS], u32, u32) {
-        let before: Vec<(u64, u64)> = self
-            .servos
-            .servos()
-            .iter()
-            .map(|s| (s.position_limited_ticks(), s.rate_limited_ticks()))
-            .collect();
+        let before: [(u64, u64); N_INPUTS] = std::array::from_fn(|i| {
+            let s = &self.servos.servos()[i];
+            (s.position_limited_ticks(), s.rate_limited_ticks())
+        });
         let u = self.servos.step(demand);
         let (mut saturated, mut rate_limited) = (0, 0);
         for (i, (s, (p0, r0))) in self.servos.servos().iter().zip(before).enumerate() {

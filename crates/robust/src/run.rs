@@ -4,7 +4,7 @@
 //! sample's parameters in the run's configuration, read back from its `--record` file).
 
 use crate::RobustError;
-use crate::sweep::{Engine, FlightMetrics, Prepared, SampleResult, Sweep};
+use crate::sweep::{Engine, FlightMetrics, FlightSums, Prepared, SampleResult, Sweep};
 use record::TickRecord;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -92,7 +92,7 @@ fn one_sample(
     for d in 0..p.designs.len() {
         let mut r = p.judge_sample(d, k, &plant, &levels)?;
         if r.stable {
-            let records = match sweep.engine {
+            let flight = match sweep.engine {
                 Engine::Inproc => {
                     if flown_setup.is_none() {
                         flown_setup = Some(p.setup.with_plant_overrides(values.clone())?);
@@ -102,27 +102,25 @@ fn one_sample(
                     })?;
                     fly_inproc(p, d, setup)?
                 }
-                Engine::Rig => fly_rig(sweep, p, d, k, &values, exe)?,
+                Engine::Rig => FlightMetrics::of(&fly_rig(sweep, p, d, k, &values, exe)?),
             };
-            r.flight = Some(FlightMetrics::of(&records));
+            r.flight = Some(flight);
         }
         out.push(r);
     }
     Ok(out)
 }
 
-/// Design `d` flown in process on `setup` (the sample's plant).
+/// Design `d` flown in process on `setup` (the sample's plant), its metrics summed tick by tick.
 fn fly_inproc(
     p: &Prepared,
     d: usize,
     setup: &scenario::Setup,
-) -> Result<Vec<TickRecord>, RobustError> {
+) -> Result<FlightMetrics, RobustError> {
     let controller = p.designs[d].2.clone();
-    Ok(supervisor::inproc::fly_with(
-        setup,
-        controller,
-        setup.config.ticks(),
-    )?)
+    let mut sums = FlightSums::default();
+    supervisor::inproc::fly_each(setup, controller, setup.config.ticks(), |r| sums.add(&r))?;
+    Ok(sums.metrics())
 }
 
 /// Design `d` flown on the rig in lockstep with sample `k`'s parameters.

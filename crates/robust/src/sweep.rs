@@ -86,34 +86,56 @@ pub struct FlightMetrics {
 impl FlightMetrics {
     /// The metrics of a flight's records.
     pub fn of(records: &[TickRecord]) -> Self {
-        let (mut pos_sq, mut pos_max, mut u_sq, mut u_max) = (0.0, 0.0_f64, 0.0, 0.0_f64);
-        let (mut saturated, mut diverged) = (0usize, false);
-        for r in records {
-            let d: f64 = (0..3)
-                .map(|i| (r.position_world_ft[i] - r.target_world_ft[i]).powi(2))
-                .sum();
-            pos_sq += d;
-            pos_max = pos_max.max(d.sqrt());
-            for u in r.demand_rad {
-                u_sq += u.to_degrees().powi(2);
-                u_max = u_max.max(u.to_degrees().abs());
-            }
-            saturated += usize::from(r.saturated_mask != 0);
-            let speed_error = (0..3)
-                .map(|i| (r.reference_ftps[i] - r.true_state[i]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            // A NaN speed error (a non-finite state) counts as diverged.
-            diverged |= speed_error.is_nan() || speed_error > DIVERGED_SPEED_ERROR_FTPS;
+        let mut sums = FlightSums::default();
+        records.iter().for_each(|r| sums.add(r));
+        sums.metrics()
+    }
+}
+
+/// [`FlightMetrics`] accumulated tick by tick, so that an in-process flight keeps no records.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FlightSums {
+    ticks: usize,
+    pos_sq: f64,
+    pos_max: f64,
+    u_sq: f64,
+    u_max: f64,
+    saturated: usize,
+    diverged: bool,
+}
+
+impl FlightSums {
+    /// Adds one tick.
+    pub fn add(&mut self, r: &TickRecord) {
+        let d: f64 = (0..3)
+            .map(|i| (r.position_world_ft[i] - r.target_world_ft[i]).powi(2))
+            .sum();
+        self.pos_sq += d;
+        self.pos_max = self.pos_max.max(d.sqrt());
+        for u in r.demand_rad {
+            self.u_sq += u.to_degrees().powi(2);
+            self.u_max = self.u_max.max(u.to_degrees().abs());
         }
-        let n = records.len().max(1) as f64;
-        Self {
-            position_rms_ft: (pos_sq / n).sqrt(),
-            position_max_ft: pos_max,
-            input_rms_deg: (u_sq / (4.0 * n)).sqrt(),
-            input_max_deg: u_max,
-            saturated_fraction: saturated as f64 / n,
-            diverged,
+        self.saturated += usize::from(r.saturated_mask != 0);
+        let speed_error = (0..3)
+            .map(|i| (r.reference_ftps[i] - r.true_state[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        // A NaN speed error (a non-finite state) counts as diverged.
+        self.diverged |= speed_error.is_nan() || speed_error > DIVERGED_SPEED_ERROR_FTPS;
+        self.ticks += 1;
+    }
+
+    /// The metrics of the ticks added.
+    pub fn metrics(&self) -> FlightMetrics {
+        let n = self.ticks.max(1) as f64;
+        FlightMetrics {
+            position_rms_ft: (self.pos_sq / n).sqrt(),
+            position_max_ft: self.pos_max,
+            input_rms_deg: (self.u_sq / (4.0 * n)).sqrt(),
+            input_max_deg: self.u_max,
+            saturated_fraction: self.saturated as f64 / n,
+            diverged: self.diverged,
         }
     }
 }

@@ -18,12 +18,14 @@ pub mod kernel;
 pub mod load;
 mod report;
 mod settings;
+mod standby;
 mod sys;
 
 pub use kernel::{KernelInfo, ThreadCounters};
 pub use report::{ClockReport, ClockRun, SchedulingSummary};
 pub use settings::Affinity;
 pub use settings::RealtimeSettings;
+pub use standby::move_fifo_threads;
 
 use serde::{Deserialize, Serialize};
 

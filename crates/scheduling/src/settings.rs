@@ -166,6 +166,19 @@ impl RealtimeSettings {
         };
         self.request(self.priority, cpus, lockstep)
     }
+
+    /// The priority of a controller in the safety net's standby slot: one below the loop's
+    /// (at least 1), so that its shadow commands run only on a CPU no loop process wants.
+    pub fn standby_priority(&self) -> u8 {
+        self.priority.saturating_sub(1).max(1)
+    }
+
+    /// A standby controller's request: the controller's, at [`Self::standby_priority`].
+    pub fn standby_request(&self, inherited: &[usize], lockstep: bool) -> Request {
+        let mut r = self.node_request("controller", inherited, lockstep);
+        r.fifo_priority = r.fifo_priority.map(|_| self.standby_priority());
+        r
+    }
 }
 
 #[cfg(test)]
@@ -182,6 +195,20 @@ mod tests {
         let plant = s.node_request("plant", &[0, 1], false);
         assert_eq!(plant.fifo_priority, Some(50));
         assert_eq!(plant.cpus, Some(vec![0, 1]));
+    }
+
+    #[test]
+    fn the_standby_waits_one_below_the_loop_and_never_below_one() {
+        let s = RealtimeSettings::default();
+        let r = s.standby_request(&[0, 1], false);
+        assert_eq!(r.fifo_priority, Some(49));
+        assert_eq!(r.cpus, s.node_request("controller", &[0, 1], false).cpus);
+        let lowest = RealtimeSettings {
+            priority: 1,
+            ..RealtimeSettings::default()
+        };
+        assert_eq!(lowest.standby_request(&[], false).fifo_priority, Some(1));
+        assert_eq!(s.standby_request(&[], true).fifo_priority, None);
     }
 
     #[test]

@@ -27,9 +27,25 @@ pub fn fly(setup: &Setup, kind: Kind, ticks: u64) -> Result<Vec<TickRecord>, Set
 /// [`SetupError`] if the run's atmosphere cannot be built (`Setup::new` has checked it).
 pub fn fly_with(
     setup: &Setup,
-    mut controller: DiscreteController,
+    controller: DiscreteController,
     ticks: u64,
 ) -> Result<Vec<TickRecord>, SetupError> {
+    let mut records = Vec::with_capacity(ticks as usize);
+    fly_each(setup, controller, ticks, |r| records.push(r))?;
+    Ok(records)
+}
+
+/// Flies as [`fly_with`] does and hands each tick's record to `on_tick` instead of keeping it:
+/// for sweeps that want only a flight's metrics (a 100 s flight's records are 10⁴ × 1 kB).
+///
+/// # Errors
+/// As [`fly_with`].
+pub fn fly_each(
+    setup: &Setup,
+    mut controller: DiscreteController,
+    ticks: u64,
+    mut on_tick: impl FnMut(TickRecord),
+) -> Result<(), SetupError> {
     let ts_s = setup.config.ts_s;
     let mut plant = setup.plant_sim();
     let mut filter = setup.filter();
@@ -40,7 +56,9 @@ pub fn fly_with(
     let mut last_pose: Option<VehiclePose> = None;
     let measurement = controller.form().measurement;
     let mut u_prev = DVector::zeros(4);
-    let mut records = Vec::with_capacity(ticks as usize);
+    // Reused every tick: the measurement and the controller's e = [r; m].
+    let mut y_vec = DVector::zeros(3);
+    let mut e = DVector::zeros(controller.form().n_e());
     for k in 0..ticks {
         let t = k as f64 * ts_s;
         let td = disturbances.draw();
@@ -49,36 +67,40 @@ pub fn fly_with(
         // Plant, on Tick k: measurement (through the sensors) and truth.
         let measured = plant.measure(&td.noise.v_ftps, &td.sensors);
         let y = measured.y_ftps;
-        let x = plant.state().clone();
+        let x = to_array(plant.state());
         let position = plant.position_world_ft();
         let attitude = plant.attitude_rad();
-        last_pose = Some(VehiclePose::from_state(k, position, attitude, x.as_slice()));
+        last_pose = Some(VehiclePose::from_state(k, position, attitude, &x));
         // Estimator, on Measurement k with Command k−1 (a dropout: prediction only).
         let est = if measured.dropped_mask != 0 {
             filter.predict(&u_prev)
         } else {
-            filter.step(&DVector::from_row_slice(&y), &u_prev)
+            y_vec.copy_from_slice(&y);
+            filter.step(&y_vec, &u_prev)
         };
         // Controller, on Estimate k / Truth k with r_k (outputs: dropped channels held).
-        let m: DVector<f64> = match measurement {
-            Feedback::TrueState => x.clone(),
-            Feedback::Estimate => est.x_hat.clone(),
-            Feedback::Outputs => DVector::from_row_slice(&hold.update(y, measured.dropped_mask)),
+        let held;
+        let m: &[f64] = match measurement {
+            Feedback::TrueState => plant.state().as_slice(),
+            Feedback::Estimate => est.x_hat.as_slice(),
+            Feedback::Outputs => {
+                held = hold.update(y, measured.dropped_mask);
+                &held
+            }
         };
-        let e = DVector::from_iterator(
-            3 + m.len(),
-            reference.iter().copied().chain(m.iter().copied()),
-        );
+        let (r, rest) = e.as_mut_slice().split_at_mut(3);
+        r.copy_from_slice(&reference);
+        rest.copy_from_slice(m);
         let out = controller.step(&e);
         let command = [out.u_rad[0], out.u_rad[1], out.u_rad[2], out.u_rad[3]];
         // Plant, on Command k: the servos, then the step with the air.
         let applied = plant.apply(Some(command), &td.noise.w, &td.air);
-        records.push(TickRecord {
+        on_tick(TickRecord {
             tick: k,
             sim_time_s: t,
             reference_ftps: reference,
             measured_ftps: y,
-            true_state: to_array(&x),
+            true_state: x,
             estimate: to_array(&est.x_hat),
             command_rad: command,
             demand_rad: [
@@ -106,7 +128,7 @@ pub fn fly_with(
         });
         u_prev = out.u_rad;
     }
-    Ok(records)
+    Ok(())
 }
 
 fn to_array(v: &DVector<f64>) -> [f64; N_STATES] {

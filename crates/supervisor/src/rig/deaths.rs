@@ -102,6 +102,7 @@ impl Flight<'_> {
                     &self.nodes.active.launch,
                     self.nodes.active.id,
                     self.setup.config.controller.bumpless,
+                    nodes::Slot::Active,
                     self.opts,
                     &self.config_json,
                     self.spin,

@@ -55,6 +55,30 @@ pub(crate) struct ActiveController {
     pub process: Option<NodeProcess>,
 }
 
+/// The scheduling a controller process starts with: the loop's, or the standby slot's one
+/// FIFO priority lower (`scheduling::RealtimeSettings::standby_priority`), where a shadow's
+/// commands take only CPU time no loop process wants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Slot {
+    /// Flies, or is about to (the first controller, a restart, an operator's swap).
+    Active,
+    /// The safety net's warm fallback, commanding in shadow.
+    Standby,
+}
+
+impl Slot {
+    /// The SCHED_FIFO priority of this slot in the run, if the run is real time.
+    pub(crate) fn fifo_priority(self, opts: &RigOptions) -> Option<u8> {
+        let r = opts
+            .realtime
+            .node_request("controller", &opts.inherited_cpus, opts.lockstep);
+        r.fifo_priority.map(|p| match self {
+            Slot::Active => p,
+            Slot::Standby => opts.realtime.standby_priority(),
+        })
+    }
+}
+
 /// The processes of a flight.
 #[derive(Debug)]
 pub(crate) struct Nodes {
@@ -81,19 +105,35 @@ pub(crate) fn node_args(
     config_json: &str,
     spin: Duration,
 ) -> Vec<String> {
+    node_args_in(role, Slot::Active, opts, config_json, spin)
+}
+
+/// [`node_args`] for a process in `slot`.
+fn node_args_in(
+    role: &str,
+    slot: Slot,
+    opts: &RigOptions,
+    config_json: &str,
+    spin: Duration,
+) -> Vec<String> {
     // `node ROLE --run ID` first: the run's processes are found by that prefix (pgrep -f).
     let mut args = vec!["node".into(), role.into()];
-    args.extend(loop_args(role, opts, spin));
+    args.extend(loop_args(role, slot, opts, spin));
     args.extend(["--config".into(), config_json.into()]);
     args
 }
 
 /// What every process that takes part in the loop for `role` is told: the run, its wake
 /// policy and the real-time scheduling to take (a node, or the stand-in of a bridged one).
-fn loop_args(role: &str, opts: &RigOptions, spin: Duration) -> [String; 6] {
-    let realtime = opts
-        .realtime
-        .node_request(role, &opts.inherited_cpus, opts.lockstep);
+fn loop_args(role: &str, slot: Slot, opts: &RigOptions, spin: Duration) -> [String; 6] {
+    let realtime = match slot {
+        Slot::Active => opts
+            .realtime
+            .node_request(role, &opts.inherited_cpus, opts.lockstep),
+        Slot::Standby => opts
+            .realtime
+            .standby_request(&opts.inherited_cpus, opts.lockstep),
+    };
     [
         "--run".into(),
         opts.run.to_arg(),
@@ -104,8 +144,8 @@ fn loop_args(role: &str, opts: &RigOptions, spin: Duration) -> [String; 6] {
     ]
 }
 
-/// Starts a controller process with wire id `id`; `bumpless` turns on bumpless tracking
-/// (a controller that takes over a running loop). With [`RigOptions::remote_controller`] set,
+/// Starts a controller process with wire id `id` in `slot`; `bumpless` turns on bumpless
+/// tracking (a controller that takes over a running loop). With [`RigOptions::remote_controller`] set,
 /// the process started here is the bridge's stand-in (`helirig bridge --connect …`), and the
 /// controller itself runs behind it on the remote host, started the same way there.
 ///
@@ -115,6 +155,7 @@ pub(crate) fn spawn_controller(
     launch: &Spawn,
     id: u32,
     bumpless: bool,
+    slot: Slot,
     opts: &RigOptions,
     config_json: &str,
     spin: Duration,
@@ -124,7 +165,7 @@ pub(crate) fn spawn_controller(
         name: name.clone(),
         source,
     };
-    let (program, args) = controller_command(launch, id, bumpless, opts, config_json, spin)
+    let (program, args) = controller_command(launch, id, (bumpless, slot), opts, config_json, spin)
         .ok_or_else(|| spawn_err(std::io::Error::other("empty controller command")))?;
     let env: &[(&str, &str)] = match (launch, bumpless) {
         (Spawn::External(_) | Spawn::Named(..), true) => &[(BUMPLESS_ENV, "1")],
@@ -134,7 +175,7 @@ pub(crate) fn spawn_controller(
         None => (program, args),
         Some(endpoint) => (
             Program::Helirig,
-            stand_in_args(endpoint, &name, program, args, opts, spin),
+            stand_in_args(endpoint, &name, (program, args), slot, opts, spin),
         ),
     };
     let exe = match &program {
@@ -151,8 +192,8 @@ pub(crate) fn spawn_controller(
 fn stand_in_args(
     endpoint: &str,
     name: &str,
-    program: Program,
-    args: Vec<String>,
+    (program, args): (Program, Vec<String>),
+    slot: Slot,
     opts: &RigOptions,
     spin: Duration,
 ) -> Vec<String> {
@@ -169,7 +210,7 @@ fn stand_in_args(
             outer.push(tls.path(which).to_string_lossy().into_owned());
         }
     }
-    outer.extend(loop_args("controller", opts, spin));
+    outer.extend(loop_args("controller", slot, opts, spin));
     outer.push("--".into());
     outer.push(match program {
         Program::Helirig => wire::remote::launch::HELIRIG_ARG.to_owned(),
@@ -185,14 +226,14 @@ fn stand_in_args(
 fn controller_command(
     launch: &Spawn,
     id: u32,
-    bumpless: bool,
+    (bumpless, slot): (bool, Slot),
     opts: &RigOptions,
     config_json: &str,
     spin: Duration,
 ) -> Option<(Program, Vec<String>)> {
     match launch {
         Spawn::Builtin(kind) => {
-            let mut args = node_args("controller", opts, config_json, spin);
+            let mut args = node_args_in("controller", slot, opts, config_json, spin);
             args.extend([
                 "--kind".into(),
                 kind.name().into(),
@@ -266,7 +307,8 @@ impl Nodes {
             "estimator",
             &node_args("estimator", opts, config_json, spin),
         )?;
-        let controller = spawn_controller(&launch, 1, false, opts, config_json, spin)?;
+        let controller =
+            spawn_controller(&launch, 1, false, Slot::Active, opts, config_json, spin)?;
         Ok(Self {
             plant: Some(plant),
             estimator: Some(estimator),

@@ -6,7 +6,7 @@
 //! swaps again, and then a new fallback is started.
 
 use super::flight::{Flight, Out};
-use super::nodes::{self, ActiveController, Spawn};
+use super::nodes::{self, ActiveController, Slot, Spawn};
 use super::{EventKind, RigError};
 use crate::policy::safety::{Active, Breach};
 use crate::summary::{SafetySummary, TripSummary};
@@ -53,8 +53,15 @@ impl Flight<'_> {
             .design(kind)
             .map_or(controller::Feedback::TrueState, |d| d.form.measurement);
         self.ready_seen.remove(&Role::Controller.ready_event_id());
-        let process =
-            nodes::spawn_controller(&spawn, id, true, self.opts, &self.config_json, self.spin)?;
+        let process = nodes::spawn_controller(
+            &spawn,
+            id,
+            true,
+            Slot::Standby,
+            self.opts,
+            &self.config_json,
+            self.spin,
+        )?;
         self.nodes.standby = Some(ActiveController {
             id,
             launch: spawn,
@@ -177,6 +184,9 @@ impl Flight<'_> {
         let (old_id, new_id) = (self.nodes.active.id, fallback.id);
         let old = std::mem::replace(&mut self.nodes.active, fallback);
         self.standby_ready = false;
+        // The fallback flies at the loop's priority from the tick that names it active.
+        let fallback_pid = self.nodes.active.process.as_ref().map(|p| p.pid());
+        self.seat(k, fallback_pid, Slot::Active, out);
         match settings.offender {
             OffenderPolicy::Stop => {
                 if let Some(p) = old.process {
@@ -190,6 +200,7 @@ impl Flight<'_> {
                 notify(&self.wakes.controller, Topic::Control)?;
             }
             OffenderPolicy::Keep => {
+                self.seat(k, old.process.as_ref().map(|p| p.pid()), Slot::Standby, out);
                 self.nodes.standby = Some(old);
                 // Kept in the slot (its commands legitimate, never applied): not a fallback.
                 self.standby_ready = true;
@@ -212,6 +223,19 @@ impl Flight<'_> {
         );
         self.trips.push(trip_summary(b, &from, &to));
         Ok(())
+    }
+
+    /// Moves a controller process's real-time threads to `slot`'s priority (nothing in a run
+    /// that is not real time, or for a process the rig never raised); a refusal is an event,
+    /// not the run's end: the loop flies on at the priorities it has.
+    fn seat(&mut self, k: u64, pid: Option<u32>, slot: Slot, out: Out<'_>) {
+        let (Some(pid), Some(priority)) = (pid, slot.fifo_priority(self.opts)) else {
+            return;
+        };
+        if let Err(e) = scheduling::move_fifo_threads(pid, priority) {
+            let msg = format!("safety: pid {pid} not moved to SCHED_FIFO {priority}: {e}");
+            self.event(out, k, EventKind::Safety, &msg);
+        }
     }
 
     /// After the operator's swap: the monitor watches the new controller at once (the swap was

@@ -194,6 +194,7 @@ impl Flight<'_> {
                     &sw.launch,
                     sw.id,
                     self.setup.config.controller.bumpless,
+                    nodes::Slot::Active,
                     self.opts,
                     &self.config_json,
                     self.spin,
