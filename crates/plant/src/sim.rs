@@ -323,9 +323,9 @@ impl PlantSim {
     /// The air's velocity in body axes at the current attitude: the gust plus the wind turned
     /// from north-east-down into body axes (`body_from_world` = `world_from_body`ᵀ).
     fn air_body_ftps(&self, air: &AirInput) -> [f64; 3] {
-        let world = world_from_body(self.attitude_rad());
         let mut v = air.gust_body_ftps;
         if air.wind_ned_ftps.iter().any(|w| *w != 0.0) {
+            let world = world_from_body(self.attitude_rad());
             for (j, vj) in v.iter_mut().enumerate() {
                 *vj += (0..3)
                     .map(|i| world[i][j] * air.wind_ned_ftps[i])

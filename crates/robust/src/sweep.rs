@@ -223,8 +223,18 @@ impl Sweep {
         let setup = Setup::new(&self.config)?;
         let mut designs = Vec::new();
         for kind in Kind::ALL {
+            // Designed once (the mixed design takes half a second): the controller is its form.
             let form = setup.design(kind)?.form;
-            designs.push((kind, form, setup.controller(kind)?));
+            let controller = DiscreteController::new(
+                form.clone(),
+                plant::sim::INPUT_LIMIT_RAD,
+                self.config.controller.anti_windup,
+            )
+            .map_err(|e| scenario::SetupError::Design {
+                what: format!("{kind} runtime form"),
+                source: e.0,
+            })?;
+            designs.push((kind, form, controller));
         }
         let draws = Draws::new(self.params.clone(), self.samples, self.seed);
         let levels = JUDGED_LEVELS
