@@ -40,10 +40,16 @@ pub fn text(r: &BenchReport) -> String {
         if p.safety_net
             && let Some(plain) = i.checked_sub(1).and_then(|j| r.real_time.get(j))
         {
+            // The host's wake-up floor moves between two runs of a sitting: the same
+            // ratio over each run's own floor takes that out.
+            let (lf, pf) = (&p.loop_latency_to_floor, &plain.loop_latency_to_floor);
             out.push_str(&format!(
-                "    the safety net's cost: loop latency p50 {:.3}×, p99 {:.3}× the run without it\n",
+                "    the safety net's cost: loop latency p50 {:.3}×, p99 {:.3}× the run without it; \
+                 over each run's own floor p50 {:.3}×, p99 {:.3}×\n",
                 p.loop_latency_us.p50 / plain.loop_latency_us.p50,
                 p.loop_latency_us.p99 / plain.loop_latency_us.p99,
+                lf.p50 / pf.p50,
+                lf.p99 / pf.p99,
             ));
         }
     }
