@@ -1,6 +1,7 @@
 //! Drawing a [`Figure`] with plotters, the same code for the bitmap (PNG) and SVG backends.
 
-use crate::{Corner, Figure, Interval, Panel, PlotError, Rgb, Series, Stroke};
+use crate::clip::{Bounds, clip_series};
+use crate::{Bars, Corner, Figure, Interval, Panel, PlotError, Rgb, Series, Stroke};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -93,6 +94,14 @@ fn ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
             add(&mut y, hi);
         }
     }
+    for b in &p.bars {
+        for (bx, h) in b.bars.iter().filter(|(_, h)| h.is_finite()) {
+            add(&mut x, bx - 0.5 * b.width);
+            add(&mut x, bx + 0.5 * b.width);
+            add(&mut y, 0.0);
+            add(&mut y, *h);
+        }
+    }
     let pad = |(lo, hi): (f64, f64)| {
         if !lo.is_finite() {
             return (0.0, 1.0);
@@ -105,7 +114,7 @@ fn ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
     } else {
         (-0.5, p.categories.len() as f64 - 0.5)
     };
-    (x, pad(y))
+    (p.x_range.unwrap_or(x), p.y_range.unwrap_or_else(|| pad(y)))
 }
 
 /// Widens the smaller of the two spans so that one unit is as long on both axes.
@@ -177,8 +186,14 @@ fn draw_panel<DB: DrawingBackend>(
         .build_cartesian_2d(x0..x1, y0..y1)?;
     mesh(&mut chart, p, (x1 - x0, y1 - y0))?;
     let mut named = false;
+    let bounds = Bounds { x0, x1, y0, y1 };
+    for b in &p.bars {
+        named |= draw_bars(&mut chart, b, bounds)?;
+    }
     for s in &p.series {
-        named |= draw_series(&mut chart, s, joins)?;
+        for (i, piece) in clip_series(s, bounds).iter().enumerate() {
+            named |= draw_series(&mut chart, piece, joins)? && i == 0;
+        }
     }
     for h in &p.hlines {
         let c = color(h.color);
@@ -266,6 +281,31 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
             PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3)).into_dyn()
         }
     });
+    Ok(true)
+}
+
+/// One series of bars, cut at `b`'s edges; returns whether it is in the legend.
+fn draw_bars<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    bars: &Bars,
+    b: Bounds,
+) -> Result<bool, DrawingAreaErrorKind<DB::ErrorType>> {
+    let c = color(bars.color);
+    let half = 0.5 * bars.width;
+    let y = |v: f64| v.clamp(b.y0, b.y1);
+    let drawn = chart.draw_series(
+        bars.bars
+            .iter()
+            .filter(|(_, h)| h.is_finite())
+            .map(|&(x, h)| Rectangle::new([(x - half, y(0.0)), (x + half, y(h))], c.filled())),
+    )?;
+    let b = bars;
+    if b.name.is_empty() {
+        return Ok(false);
+    }
+    drawn
+        .label(b.name.as_str())
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], c.filled()));
     Ok(true)
 }
 

@@ -1,4 +1,5 @@
-//! Figures as data — panels of line series, horizontal limit lines and per-category spreads —
+//! Figures as data — panels of line series, horizontal limit lines, per-category spreads and
+//! bars —
 //! drawn to PNG and SVG with `plotters` (pure Rust: PNG through the `image` crate, text through
 //! ab_glyph from an embedded DejaVu Sans, so nothing is needed from the system). Knows nothing
 //! of helicopters.
@@ -15,6 +16,7 @@
 //! # std::fs::remove_dir_all(&dir).unwrap();
 //! ```
 
+mod clip;
 mod draw;
 
 pub use draw::{write_png, write_svg};
@@ -86,6 +88,20 @@ pub struct Interval {
     pub color: Rgb,
 }
 
+/// Filled bars of one series, each from 0 to its height; a grouped bar chart has one `Bars`
+/// per member of the groups, each offset from the group's category by its own x.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bars {
+    /// The legend entry (empty: not in the legend).
+    pub name: String,
+    /// Color.
+    pub color: Rgb,
+    /// Width of every bar, in x units.
+    pub width: f64,
+    /// (x of the bar's centre, height) of each bar; a height that is not finite is not drawn.
+    pub bars: Vec<(f64, f64)>,
+}
+
 /// Where a panel's legend goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Corner {
@@ -115,6 +131,12 @@ pub struct Panel {
     pub hlines: Vec<HLine>,
     /// Means with intervals (seed spreads).
     pub intervals: Vec<Interval>,
+    /// Bars, drawn under the series.
+    pub bars: Vec<Bars>,
+    /// The x range shown, instead of the data's padded range (a series is cut at its edges).
+    pub x_range: Option<(f64, f64)>,
+    /// The y range shown, instead of the data's padded range.
+    pub y_range: Option<(f64, f64)>,
     /// Names of the categories at x = 0, 1, … (then the x axis is categorical).
     pub categories: Vec<String>,
     /// Same scale on both axes (a map).

@@ -67,3 +67,59 @@ fn svg_has_the_size_and_the_labels() {
         assert!(svg.contains(label), "{label} missing");
     }
 }
+
+/// The pixels of `path` (a PNG): (width, height, RGB of each pixel).
+fn pixels(path: &std::path::Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(path).expect("file"),
+    ));
+    let mut reader = decoder.read_info().expect("a PNG header");
+    let (w, h) = (reader.info().width, reader.info().height);
+    let mut buf = vec![0; reader.output_buffer_size().expect("size")];
+    let frame = reader.next_frame(&mut buf).expect("decodes");
+    let channels = frame.color_type.samples();
+    let px = buf[..frame.buffer_size()]
+        .chunks(channels)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
+    (w, h, px)
+}
+
+#[test]
+fn bars_are_filled_and_a_fixed_range_cuts_them() {
+    let blue = Rgb(20, 60, 220);
+    let mut p = Panel::new("bars", "group", "height [-]");
+    p.categories = vec!["a".into(), "b".into()];
+    p.bars.push(plots::Bars {
+        name: "blue bars".into(),
+        color: blue,
+        width: 0.4,
+        bars: vec![(0.0, 1.0), (1.0, 10.0), (1.0, f64::INFINITY)],
+    });
+    p.y_range = Some((0.0, 2.0));
+    let fig = Figure {
+        title: "bars".into(),
+        columns: 1,
+        panels: vec![p],
+        size_px: (400, 400),
+    };
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("plots-bars");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("bars.png");
+    plots::write_png(&fig, &path).expect("written");
+    let (w, h, px) = pixels(&path);
+    let is_blue = |p: &[u8; 3]| p[2] > 180 && p[0] < 60 && p[1] < 100;
+    let rows_with_blue = (0..h)
+        .filter(|y| (0..w).any(|x| is_blue(&px[(y * w + x) as usize])))
+        .count();
+    // Bar b (10, cut at 2) fills the plotted height, bar a (1) half of it; the rows with blue
+    // are the plotted height (about 3/4 of the figure) and never the title's or the x labels'.
+    assert!(
+        rows_with_blue > (h as usize) / 2 && rows_with_blue < (h as usize) * 9 / 10,
+        "{rows_with_blue} of {h} rows have blue"
+    );
+    assert!(
+        (0..w).all(|x| !is_blue(&px[x as usize])),
+        "the cut bar reaches the top row"
+    );
+}
