@@ -49,6 +49,61 @@ pub use mu::{MuBound, mu_upper_bound};
 pub use multiloop::{MultiloopDiskMargin, multiloop_disk_margin, multiloop_disk_margin_channels};
 
 use crate::{Result, StateSpace};
+use nalgebra::{Complex, DMatrix};
+
+/// The frequency response of `sys` at ω (rad/s): `C(zI − A)⁻¹B + D` at z = jω (continuous) or
+/// z = e^{jωTs} (discrete; exactly −1 at the Nyquist frequency π/Ts), `D` at ω = ∞: the
+/// evaluation every margin here is computed from, for plotting a loop (a Nyquist curve of
+/// [`loop_transfer`]).
+///
+/// # Errors
+/// [`LtiError::Singular`](crate::LtiError::Singular) at a pole on the imaginary axis or the
+/// unit circle.
+///
+/// ```
+/// use lti::{Domain, StateSpace, margins::frequency_response};
+/// use nalgebra::DMatrix;
+/// let one = |v: f64| DMatrix::from_element(1, 1, v);
+/// // 1/(s + 1) at 1 rad/s is 1/(1 + j) = (1 − j)/2.
+/// let g = StateSpace::continuous(one(-1.0), one(1.0), one(1.0))?;
+/// let h = frequency_response(&g, 1.0)?[(0, 0)];
+/// assert!((h.re - 0.5).abs() < 1e-15 && (h.im + 0.5).abs() < 1e-15);
+/// // Discrete z/(z − ½) (A = ½, B = ½, C = 1, D = 1) at π/Ts is −1/(−1.5) = 2/3.
+/// let d = StateSpace::new(one(0.5), one(0.5), one(1.0), one(1.0), Domain::Discrete { ts_s: 0.1 })?;
+/// let h = frequency_response(&d, std::f64::consts::PI / 0.1)?[(0, 0)];
+/// assert!((h.re - 2.0 / 3.0).abs() < 1e-15 && h.im.abs() < 1e-15);
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn frequency_response(sys: &StateSpace, w_rad_s: f64) -> Result<DMatrix<Complex<f64>>> {
+    freq::response(sys, w_rad_s)
+}
+
+/// The frequency grid the margins search on for `models` (all in one domain): logarithmic,
+/// 50 points per decade, from the smallest pole frequency ÷ 10⁴ to the largest × 10⁴
+/// (continuous) or to π/Ts (discrete, included), with each pole's |s| and |Im s| ± ½, 1, 2 ×
+/// |Re s| (s = ln z/Ts) added; increasing, positive.
+///
+/// # Errors
+/// [`LtiError::NoConvergence`](crate::LtiError::NoConvergence) if a model's eigenvalues are
+/// not found.
+///
+/// ```
+/// use lti::{Domain, StateSpace, margins::frequency_grid};
+/// use nalgebra::DMatrix;
+/// let one = |v: f64| DMatrix::from_element(1, 1, v);
+/// let d = StateSpace::new(one(0.5), one(1.0), one(1.0), one(0.0), Domain::Discrete { ts_s: 0.01 })?;
+/// let w = frequency_grid(&[&d])?;
+/// assert_eq!(w.last().copied(), Some(std::f64::consts::PI / 0.01));
+/// assert!(w.windows(2).all(|p| p[0] < p[1]) && w[0] > 0.0);
+/// assert!(w.iter().any(|x| (x - 0.5f64.ln().abs() / 0.01).abs() < 1e-9), "the pole's frequency");
+/// # Ok::<(), lti::LtiError>(())
+/// ```
+pub fn frequency_grid(models: &[&StateSpace]) -> Result<Vec<f64>> {
+    let domain = models
+        .first()
+        .map_or(crate::Domain::Continuous, |m| m.domain());
+    Ok(freq::grid(domain, &freq::features(models)?))
+}
 
 /// Where the loops are broken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
