@@ -82,7 +82,7 @@ struct OutputArgs {
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
-    /// Write report.json and report.md to DIR.
+    /// Write report.json, report.md and the figures (PNG and SVG) to DIR.
     #[arg(long, value_name = "DIR")]
     report: Option<PathBuf>,
 }
@@ -170,7 +170,7 @@ fn sweep(args: &SweepArgs, output: &OutputArgs) -> Result<()> {
         return Ok(());
     }
     let report = RobustReport::new(&sweep, &prepared.setup, &results)?;
-    emit(&report, output)
+    emit(&report, &prepared, &results, output)
 }
 
 fn merge(args: &MergeArgs) -> Result<()> {
@@ -179,16 +179,34 @@ fn merge(args: &MergeArgs) -> Result<()> {
         files.push((path.clone(), shard::read(path)?));
     }
     let (sweep, results) = shard::merge(&files)?;
-    let setup = scenario::Setup::new(&sweep.config)?;
-    let report = RobustReport::new(&sweep, &setup, &results)?;
-    emit(&report, &args.output)
+    // The nominal setup and the designs, for the margins and the figures' loops.
+    let prepared = sweep.prepare()?;
+    let report = RobustReport::new(&sweep, &prepared.setup, &results)?;
+    emit(&report, &prepared, &results, &args.output)
 }
 
-fn emit(report: &RobustReport, output: &OutputArgs) -> Result<()> {
+fn emit(
+    report: &RobustReport,
+    prepared: &robust::sweep::Prepared,
+    results: &[robust::sweep::SampleResult],
+    output: &OutputArgs,
+) -> Result<()> {
     if let Some(dir) = &output.report {
         let command: Vec<String> = std::env::args().skip(1).collect();
-        robust::table::write_dir(dir, report, &format!("helirig {}", command.join(" ")))?;
-        eprintln!("robust: wrote {} (report.json, report.md)", dir.display());
+        let inputs = robust::figures::FigureInputs::new(prepared, results)?;
+        let figures = robust::table::write_dir(
+            dir,
+            report,
+            &inputs,
+            &format!("helirig {}", command.join(" ")),
+        )?;
+        let names: Vec<String> = figures.iter().map(|f| format!("{}.png", f.stem)).collect();
+        eprintln!(
+            "robust: wrote {} (report.json, report.md, {}/{} and their SVGs)",
+            dir.display(),
+            robust::table::FIGURES_DIR,
+            names.join(", ")
+        );
     }
     if output.json {
         println!("{}", serde_json::to_string_pretty(report)?);

@@ -56,10 +56,22 @@ fn a_sharded_sweep_merges_into_the_unsharded_report() {
         assert!(out.status.success(), "{}", text(&out));
         files.push(f);
     }
+    let report = dir.join("report");
+    let report_dir = report.to_str().expect("utf-8");
     let merged = json(&helirig(&[
-        "robust", "merge", &files[1], &files[0], "--json",
+        "robust", "merge", &files[1], &files[0], "--json", "--report", report_dir,
     ]));
     assert_eq!(merged, whole);
+    // The merged report's directory: its figures, linked from report.md.
+    let md = std::fs::read_to_string(report.join("report.md")).expect("report.md");
+    for stem in ["margins", "nyquist-worst-loops", "sweep-spread"] {
+        for ext in ["png", "svg"] {
+            let file = format!("figures/{stem}.{ext}");
+            let len = std::fs::metadata(report.join(&file)).map_or(0, |m| m.len());
+            assert!(len > 10_000, "{file}: {len} bytes");
+            assert!(md.contains(&format!("]({file})")), "{file} not linked");
+        }
+    }
     assert_eq!(whole["designs"].as_array().map(Vec::len), Some(5));
     assert!(["agree", "disagree"].contains(&whole["finding"]["verdict"].as_str().unwrap_or("")));
     let missing = helirig(&["robust", "merge", &files[0]]);

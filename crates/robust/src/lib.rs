@@ -3,9 +3,10 @@
 //! its nominal controller and Kalman filter, on plants drawn from the model's uncertain
 //! parameters ([`sampling`], [`sweep`], [`run`], [`shard`]), summed up per design
 //! ([`summary`]) and judged against the claim that H∞ is the most robust design ([`judge`]),
-//! with tables ([`table`]) and a report ([`report`]).
+//! with tables ([`table`]), figures ([`figures`]) and a report ([`report`]).
 
 pub mod error;
+pub mod figures;
 pub mod json_f64;
 pub mod judge;
 pub mod loops;

@@ -1,5 +1,5 @@
 //! A sweep's report: what was swept, every design's margins and summary, the judged claim
-//! ([`RobustReport`]); written as JSON and Markdown by [`crate::table::write_dir`].
+//! ([`RobustReport`]); written as JSON, Markdown and figures by [`crate::table::write_dir`].
 
 use crate::RobustError;
 use crate::judge::{Finding, judge};

@@ -1,12 +1,16 @@
 //! The text tables of `helirig margins` and `helirig robust`, and the report directory
-//! ([`write_dir`]: report.json and report.md).
+//! ([`write_dir`]: report.json, report.md and the figures).
 
 use crate::RobustError;
+use crate::figures::{FigureInputs, Written};
 use crate::margins::{DesignMargins, LoopMargins, SideReport, Simultaneous};
 use crate::report::RobustReport;
 use crate::summary::{DesignSummary, Distribution};
 use std::fmt::Write as _;
 use std::path::Path;
+
+/// The report directory's folder of figures.
+pub const FIGURES_DIR: &str = "figures";
 
 fn num(v: f64, decimals: usize) -> String {
     if v.is_finite() {
@@ -169,11 +173,17 @@ pub fn robust_text(r: &RobustReport) -> String {
     out
 }
 
-/// Writes `report.json` and `report.md` (the tables, and `command` that made them) to `dir`.
+/// Writes `report.json`, the figures (`figures/*.png|svg`, [`crate::figures`]) and `report.md`
+/// (the tables with the figures, and `command` that made them) to `dir`; returns the figures.
 ///
 /// # Errors
-/// [`RobustError::Write`].
-pub fn write_dir(dir: &Path, report: &RobustReport, command: &str) -> Result<(), RobustError> {
+/// [`RobustError::Write`], and [`RobustError::Margins`] from a loop's curve.
+pub fn write_dir(
+    dir: &Path,
+    report: &RobustReport,
+    inputs: &FigureInputs,
+    command: &str,
+) -> Result<Vec<Written>, RobustError> {
     let err = |path: &Path, reason: String| RobustError::Write {
         path: path.to_owned(),
         reason,
@@ -182,14 +192,28 @@ pub fn write_dir(dir: &Path, report: &RobustReport, command: &str) -> Result<(),
     let json = serde_json::to_string_pretty(report).map_err(|e| err(dir, e.to_string()))?;
     let path = dir.join("report.json");
     std::fs::write(&path, json).map_err(|e| err(&path, e.to_string()))?;
+    let figures = crate::figures::write(&dir.join(FIGURES_DIR), report, inputs)?;
+    let link = |stem: &str| {
+        figures.iter().find(|f| f.stem == stem).map_or_else(String::new, |f| {
+            format!(
+                "![{caption}]({FIGURES_DIR}/{stem}.png)\n\n*{caption}* ([SVG]({FIGURES_DIR}/{stem}.svg))\n\n",
+                caption = f.caption,
+                stem = f.stem
+            )
+        })
+    };
     let md = format!(
         "# helirig robust: {} on model {}\n\nMade by `{command}`.\n\n## Margins of the nominal \
-         loops\n\n```text\n{}```\n\n## Uncertain plants\n\n```text\n{}```\n",
+         loops\n\n```text\n{}```\n\n{}{}## Uncertain plants\n\n```text\n{}```\n\n{}",
         report.scenario,
         report.model,
         margins_text(&report.margins),
+        link("margins"),
+        link("nyquist-worst-loops"),
         robust_text(report),
+        link("sweep-spread"),
     );
     let path = dir.join("report.md");
-    std::fs::write(&path, md).map_err(|e| err(&path, e.to_string()))
+    std::fs::write(&path, md).map_err(|e| err(&path, e.to_string()))?;
+    Ok(figures)
 }
