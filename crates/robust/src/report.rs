@@ -46,10 +46,22 @@ impl RobustReport {
         setup: &Setup,
         results: &[SampleResult],
     ) -> Result<Self, RobustError> {
-        let margins = Kind::ALL
-            .iter()
-            .map(|&k| design_margins(setup, k, 0.0))
-            .collect::<Result<Vec<_>, _>>()?;
+        // One thread per design: each designs its controller again and sweeps its loops'
+        // frequency responses (seconds in all), independent of the others.
+        let margins = std::thread::scope(|s| {
+            let handles: Vec<_> = Kind::ALL
+                .iter()
+                .map(|&k| s.spawn(move || design_margins(setup, k, 0.0)))
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| {
+                    h.join().unwrap_or_else(|_| {
+                        Err(RobustError::Thread("a margins thread panicked".into()))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })?;
         let draws = Draws::new(sweep.params.clone(), sweep.samples, sweep.seed);
         let designs: Vec<DesignSummary> = Kind::ALL
             .iter()
