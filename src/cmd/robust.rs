@@ -169,7 +169,7 @@ fn sweep(args: &SweepArgs, output: &OutputArgs) -> Result<()> {
     if args.shard.is_some() {
         return Ok(());
     }
-    let report = RobustReport::new(&sweep, &prepared.setup, &results)?;
+    let report = RobustReport::new(&sweep, &prepared, &results)?;
     emit(&report, &prepared, &results, output)
 }
 
@@ -181,7 +181,7 @@ fn merge(args: &MergeArgs) -> Result<()> {
     let (sweep, results) = shard::merge(&files)?;
     // The nominal setup and the designs, for the margins and the figures' loops.
     let prepared = sweep.prepare()?;
-    let report = RobustReport::new(&sweep, &prepared.setup, &results)?;
+    let report = RobustReport::new(&sweep, &prepared, &results)?;
     emit(&report, &prepared, &results, &args.output)
 }
 

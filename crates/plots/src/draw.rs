@@ -191,8 +191,9 @@ fn draw_panel<DB: DrawingBackend>(
         named |= draw_bars(&mut chart, b, bounds)?;
     }
     for s in &p.series {
-        for (i, piece) in clip_series(s, bounds).iter().enumerate() {
-            named |= draw_series(&mut chart, piece, joins)? && i == 0;
+        // Only the first piece keeps the series' name, so only it enters the legend.
+        for piece in clip_series(s, bounds) {
+            named |= draw_series(&mut chart, &piece, joins)?;
         }
     }
     for h in &p.hlines {
@@ -299,12 +300,11 @@ fn draw_bars<'a, DB: DrawingBackend + 'a>(
             .filter(|(_, h)| h.is_finite())
             .map(|&(x, h)| Rectangle::new([(x - half, y(0.0)), (x + half, y(h))], c.filled())),
     )?;
-    let b = bars;
-    if b.name.is_empty() {
+    if bars.name.is_empty() {
         return Ok(false);
     }
     drawn
-        .label(b.name.as_str())
+        .label(bars.name.as_str())
         .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], c.filled()));
     Ok(true)
 }

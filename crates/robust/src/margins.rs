@@ -10,7 +10,7 @@
 use crate::RobustError;
 use crate::json_f64;
 use crate::loops::{DesignLoop, design_loop};
-use controller::Kind;
+use controller::{Kind, RuntimeForm};
 use lti::margins::{self, ClassicalMargins, DiskMargin, Side, SideMargins};
 use scenario::Setup;
 use serde::{Deserialize, Serialize};
@@ -230,8 +230,20 @@ impl DesignMargins {
 /// [`RobustError::Setup`] (the design), [`RobustError::Margins`] (an unstable loop, a
 /// numerical failure).
 pub fn design_margins(setup: &Setup, kind: Kind, skew: f64) -> Result<DesignMargins, RobustError> {
-    let design = setup.design(kind)?;
-    let lp = design_loop(setup, kind, &design.form).map_err(|e| RobustError::margins(kind, e))?;
+    form_margins(setup, kind, &setup.design(kind)?.form, skew)
+}
+
+/// [`design_margins`] of an already designed runtime `form` of `kind`.
+///
+/// # Errors
+/// [`RobustError::Margins`].
+pub fn form_margins(
+    setup: &Setup,
+    kind: Kind,
+    form: &RuntimeForm,
+    skew: f64,
+) -> Result<DesignMargins, RobustError> {
+    let lp = design_loop(setup, kind, form).map_err(|e| RobustError::margins(kind, e))?;
     loop_margins(&lp, skew)
 }
 

@@ -3,12 +3,11 @@
 
 use crate::RobustError;
 use crate::judge::{Finding, judge};
-use crate::margins::{DesignMargins, design_margins};
+use crate::margins::{DesignMargins, form_margins};
 use crate::sampling::Draws;
 use crate::summary::DesignSummary;
-use crate::sweep::{SampleResult, Sweep};
+use crate::sweep::{Prepared, SampleResult, Sweep};
 use controller::Kind;
-use scenario::Setup;
 use scenario::uncertainty::UncertainParam;
 use serde::{Deserialize, Serialize};
 
@@ -37,21 +36,23 @@ pub struct RobustReport {
 
 impl RobustReport {
     /// The report of `sweep` from all its `results` (one run's or merged shards'), with the
-    /// designs' margins computed on `setup` (the sweep's nominal setup).
+    /// margins of `prepared`'s designs on its nominal setup.
     ///
     /// # Errors
-    /// [`RobustError::Margins`], [`RobustError::Setup`].
+    /// [`RobustError::Margins`], [`RobustError::Thread`].
     pub fn new(
         sweep: &Sweep,
-        setup: &Setup,
+        prepared: &Prepared,
         results: &[SampleResult],
     ) -> Result<Self, RobustError> {
-        // One thread per design: each designs its controller again and sweeps its loops'
-        // frequency responses (seconds in all), independent of the others.
+        // One thread per design: each sweeps its loops' frequency responses (seconds in all),
+        // independent of the others.
+        let setup = &prepared.setup;
         let margins = std::thread::scope(|s| {
-            let handles: Vec<_> = Kind::ALL
+            let handles: Vec<_> = prepared
+                .designs
                 .iter()
-                .map(|&k| s.spawn(move || design_margins(setup, k, 0.0)))
+                .map(|(k, form, _)| s.spawn(move || form_margins(setup, *k, form, 0.0)))
                 .collect();
             handles
                 .into_iter()

@@ -225,15 +225,7 @@ impl Sweep {
         for kind in Kind::ALL {
             // Designed once (the mixed design takes half a second): the controller is its form.
             let form = setup.design(kind)?.form;
-            let controller = DiscreteController::new(
-                form.clone(),
-                plant::sim::INPUT_LIMIT_RAD,
-                self.config.controller.anti_windup,
-            )
-            .map_err(|e| scenario::SetupError::Design {
-                what: format!("{kind} runtime form"),
-                source: e.0,
-            })?;
+            let controller = setup.controller_of(kind, form.clone())?;
             designs.push((kind, form, controller));
         }
         let draws = Draws::new(self.params.clone(), self.samples, self.seed);

@@ -13,7 +13,7 @@ use crate::noise::NoiseSource;
 use crate::schedule::{FaultEntry, RestartPolicy, SwapEntry};
 use crate::trajectory::Reference;
 use atmosphere::{AirContext, Atmosphere, AtmosphereError, AtmosphereSettings};
-use controller::{Design, DesignWeights, DiscreteController, Kind};
+use controller::{Design, DesignWeights, DiscreteController, Kind, RuntimeForm};
 use estimator::{FilterMode, KalmanDesign, KalmanFilter, NoiseModel};
 use lti::{LtiError, StateSpace};
 use nalgebra::DMatrix;
@@ -343,12 +343,25 @@ impl Setup {
     /// # Errors
     /// [`SetupError::Design`].
     pub fn controller(&self, kind: Kind) -> Result<DiscreteController, SetupError> {
-        let d = self.design(kind)?;
-        DiscreteController::new(d.form, INPUT_LIMIT_RAD, self.config.controller.anti_windup)
-            .map_err(|e| SetupError::Design {
+        self.controller_of(kind, self.design(kind)?.form)
+    }
+
+    /// A running controller of an already designed `form` of `kind`, at zero state: the
+    /// run's input limit and anti-windup, as [`Setup::controller`] gives them.
+    ///
+    /// # Errors
+    /// [`SetupError::Design`] if the form is inconsistent.
+    pub fn controller_of(
+        &self,
+        kind: Kind,
+        form: RuntimeForm,
+    ) -> Result<DiscreteController, SetupError> {
+        DiscreteController::new(form, INPUT_LIMIT_RAD, self.config.controller.anti_windup).map_err(
+            |e| SetupError::Design {
                 what: format!("{kind} runtime form"),
                 source: e.0,
-            })
+            },
+        )
     }
 
     /// The Kalman filter at x̂[0|−1] = 0.

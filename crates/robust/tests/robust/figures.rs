@@ -48,7 +48,7 @@ fn the_report_directory_has_every_figure_linked_and_drawn() {
         &|_, _| {},
     )
     .expect("run");
-    let report = RobustReport::new(&s, &p.setup, &results).expect("report");
+    let report = RobustReport::new(&s, &p, &results).expect("report");
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("robust-report");
     let _ = std::fs::remove_dir_all(&dir);
     let inputs = FigureInputs::new(&p, &results).expect("loops");

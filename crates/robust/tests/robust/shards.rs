@@ -53,8 +53,8 @@ fn three_shards_merge_into_the_unsharded_run() {
     let (merged_sweep, merged) = merge(&files).expect("merge");
     assert_eq!(merged_sweep, s);
     assert_eq!(merged, whole);
-    let a = RobustReport::new(&s, &p.setup, &whole).expect("report");
-    let b = RobustReport::new(&merged_sweep, &p.setup, &merged).expect("report");
+    let a = RobustReport::new(&s, &p, &whole).expect("report");
+    let b = RobustReport::new(&merged_sweep, &p, &merged).expect("report");
     assert_eq!(a, b);
 }
 

@@ -67,15 +67,18 @@ pub(crate) enum Slot {
 }
 
 impl Slot {
-    /// The SCHED_FIFO priority of this slot in the run, if the run is real time.
+    /// The scheduling a process of `role` in this slot asks for in the run.
+    fn request(self, role: &str, opts: &RigOptions) -> scheduling::Request {
+        let (rt, cpus) = (&opts.realtime, &opts.inherited_cpus);
+        match self {
+            Slot::Active => rt.node_request(role, cpus, opts.lockstep),
+            Slot::Standby => rt.standby_request(cpus, opts.lockstep),
+        }
+    }
+
+    /// A controller's SCHED_FIFO priority in this slot, if the run is real time.
     pub(crate) fn fifo_priority(self, opts: &RigOptions) -> Option<u8> {
-        let r = opts
-            .realtime
-            .node_request("controller", &opts.inherited_cpus, opts.lockstep);
-        r.fifo_priority.map(|p| match self {
-            Slot::Active => p,
-            Slot::Standby => opts.realtime.standby_priority(),
-        })
+        self.request("controller", opts).fifo_priority
     }
 }
 
@@ -126,14 +129,7 @@ fn node_args_in(
 /// What every process that takes part in the loop for `role` is told: the run, its wake
 /// policy and the real-time scheduling to take (a node, or the stand-in of a bridged one).
 fn loop_args(role: &str, slot: Slot, opts: &RigOptions, spin: Duration) -> [String; 6] {
-    let realtime = match slot {
-        Slot::Active => opts
-            .realtime
-            .node_request(role, &opts.inherited_cpus, opts.lockstep),
-        Slot::Standby => opts
-            .realtime
-            .standby_request(&opts.inherited_cpus, opts.lockstep),
-    };
+    let realtime = slot.request(role, opts);
     [
         "--run".into(),
         opts.run.to_arg(),
